@@ -1,0 +1,72 @@
+//! Shared CLI plumbing: reading the input, printing reports, exit codes.
+
+use std::io::Read;
+use std::process::ExitCode;
+
+use nurbs_patch::{Error, Patch, Report};
+
+/// Exit code for an invalid patch or a bad request.
+pub const EXIT_INVALID: u8 = 1;
+/// Exit code for unreadable input.
+pub const EXIT_UNREADABLE: u8 = 2;
+
+/// Reads the file (or stdin for `-`), refusing input above the size limit.
+pub fn read_input(path: &str) -> Result<String, ExitCode> {
+    let limit = nurbs_patch::limits::MAX_INPUT_BYTES as u64;
+    let mut buf = Vec::new();
+    let res = if path == "-" {
+        std::io::stdin().take(limit + 1).read_to_end(&mut buf)
+    } else {
+        std::fs::File::open(path).and_then(|f| f.take(limit + 1).read_to_end(&mut buf))
+    };
+    if let Err(e) = res {
+        eprintln!("error: cannot read {path}: {e}");
+        return Err(ExitCode::from(EXIT_UNREADABLE));
+    }
+    if buf.len() as u64 > limit {
+        eprintln!("error: {path}: input is larger than the limit of {limit} bytes");
+        return Err(ExitCode::from(EXIT_UNREADABLE));
+    }
+    match String::from_utf8(buf) {
+        Ok(s) => Ok(s),
+        Err(_) => {
+            eprintln!("error: {path}: not valid UTF-8 text, so not JSON");
+            Err(ExitCode::from(EXIT_UNREADABLE))
+        }
+    }
+}
+
+/// Prints every warning to stderr.
+pub fn print_warnings(report: &Report) {
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// Reads and validates a patch, printing errors and warnings; `Err` carries the exit code.
+pub fn load_patch(path: &str) -> Result<Patch, ExitCode> {
+    let text = read_input(path)?;
+    match Patch::from_json(&text) {
+        Ok(p) => {
+            for w in p.warnings() {
+                eprintln!("warning: {w}");
+            }
+            Ok(p)
+        }
+        Err(Error::Parse(e)) => {
+            eprintln!("error: {path}: {e}");
+            Err(ExitCode::from(EXIT_UNREADABLE))
+        }
+        Err(Error::Invalid(r)) => {
+            for e in &r.errors {
+                eprintln!("error: {e}");
+            }
+            print_warnings(&r);
+            Err(ExitCode::from(EXIT_INVALID))
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(ExitCode::from(EXIT_INVALID))
+        }
+    }
+}

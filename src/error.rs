@@ -1,0 +1,442 @@
+//! Errors and warnings, one enum per stage, plus the top-level [`Error`] that wraps them.
+//!
+//! Validation never stops at the first problem: it returns a [`Report`] with every
+//! [`ValidationError`] and [`Warning`]. Each one names its attribute (and index where there is
+//! one) and displays as `attribute[index]: message`.
+
+use std::fmt;
+
+/// Input that cannot be read as the attribute form at all: not JSON, or its top level is not an
+/// object, or it is larger than [`crate::limits::MAX_INPUT_BYTES`]. (The CLI exits 2 on these;
+/// every other problem is a [`ValidationError`], exit 1.)
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ParseError {
+    /// The text is not JSON.
+    Json {
+        /// 1-based line of the problem.
+        line: usize,
+        /// 1-based column of the problem.
+        column: usize,
+        /// What the JSON parser said.
+        message: String,
+    },
+    /// The JSON's top level is not an object.
+    NotAnObject {
+        /// What was found instead (`array`, `number`, ...).
+        found: &'static str,
+    },
+    /// The input is larger than the limit.
+    TooLarge {
+        /// Input size in bytes.
+        bytes: usize,
+        /// The limit in bytes.
+        limit: usize,
+    },
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParseError::Json { line, column, message } => {
+                write!(f, "not valid JSON (line {line}, column {column}): {message}")
+            }
+            ParseError::NotAnObject { found } => {
+                write!(f, "the top level must be a JSON object of attributes, found {found}")
+            }
+            ParseError::TooLarge { bytes, limit } => {
+                write!(f, "input is {bytes} bytes, more than the limit of {limit} bytes")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+/// What is wrong, for a [`ValidationError`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum ValidationErrorKind {
+    /// A key that is not an attribute of the `nurbs` node.
+    UnknownAttribute {
+        /// The nearest known attribute name, if one is close.
+        suggestion: Option<&'static str>,
+    },
+    /// A required attribute is absent.
+    Missing,
+    /// The value has the wrong JSON type or shape (`expected` says what was wanted).
+    WrongType {
+        /// What was expected, e.g. "an integer", "an array of numbers".
+        expected: &'static str,
+        /// What was found, e.g. "a string".
+        found: String,
+    },
+    /// A number is NaN or infinite.
+    NotFinite,
+    /// A count or order is not an integer-valued number.
+    NotAnInteger {
+        /// The value given.
+        value: f64,
+    },
+    /// A count or order is below its minimum.
+    TooSmall {
+        /// The value given.
+        value: f64,
+        /// The smallest allowed value.
+        min: usize,
+    },
+    /// An array has the wrong number of values.
+    WrongLength {
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        actual: usize,
+        /// How the expected length is derived, e.g. "nu + uorder".
+        rule: String,
+    },
+    /// Knot values decrease.
+    KnotsDecreasing {
+        /// The value at the index.
+        value: f64,
+        /// The value before it.
+        previous: f64,
+    },
+    /// A knot value occurs more often than the order allows.
+    KnotMultiplicity {
+        /// The knot value.
+        value: f64,
+        /// How often it occurs.
+        multiplicity: usize,
+        /// The declared order (the largest allowed multiplicity).
+        order: usize,
+    },
+    /// A range (active range, or trim curve min/max) violates its rules.
+    BadRange {
+        /// Human-readable explanation including the numbers involved.
+        detail: String,
+    },
+    /// Both `P` and `Pw`, or neither, were given.
+    ControlPoints {
+        /// Human-readable explanation.
+        detail: String,
+    },
+    /// A weight is not > 0.
+    NonPositiveWeight {
+        /// The weight.
+        value: f64,
+    },
+    /// Some but not all `trimcurves.*` attributes are present.
+    TrimIncomplete {
+        /// The missing attribute names.
+        missing: Vec<&'static str>,
+    },
+    /// A `trimcurves.sense` value other than 0 or 1.
+    BadSense {
+        /// The value.
+        value: f64,
+    },
+    /// Consecutive curves of a loop do not meet (or the loop does not close).
+    LoopGap {
+        /// Loop index (0-based).
+        lp: usize,
+        /// Curve index within the loop (0-based) whose end does not meet.
+        curve: usize,
+        /// Curve index within the loop whose start should meet it.
+        next: usize,
+        /// End point of `curve`.
+        end: (f64, f64),
+        /// Start point of `next`.
+        start: (f64, f64),
+        /// Distance between the two.
+        gap: f64,
+        /// The allowed gap (1e-6 of the active range's diagonal).
+        tolerance: f64,
+    },
+    /// A loop crosses itself.
+    SelfIntersection {
+        /// Loop index (0-based).
+        lp: usize,
+        /// Where, in (u, v).
+        at: (f64, f64),
+    },
+    /// An input-size limit of [`crate::limits`] is exceeded.
+    LimitExceeded {
+        /// What is counted ("control points", ...).
+        what: &'static str,
+        /// The count given.
+        value: u128,
+        /// The limit.
+        limit: u128,
+    },
+}
+
+/// One validation problem, naming its attribute (and index within it, where there is one).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidationError {
+    /// The attribute, e.g. `uknot`, `trimcurves.knot`, or `trimcurves` for loop-level problems.
+    pub attribute: String,
+    /// Index into the attribute's array, if the problem is at one value.
+    pub index: Option<usize>,
+    /// What is wrong.
+    pub kind: ValidationErrorKind,
+}
+
+impl ValidationError {
+    /// A new error.
+    pub fn new(attribute: impl Into<String>, index: Option<usize>, kind: ValidationErrorKind) -> Self {
+        ValidationError { attribute: attribute.into(), index, kind }
+    }
+
+    /// The message without the `attribute[index]: ` prefix.
+    #[must_use]
+    pub fn message(&self) -> String {
+        use ValidationErrorKind as K;
+        match &self.kind {
+            K::UnknownAttribute { suggestion: Some(s) } => {
+                format!("unknown attribute (did you mean `{s}`?)")
+            }
+            K::UnknownAttribute { suggestion: None } => "unknown attribute".to_string(),
+            K::Missing => "required attribute is missing".to_string(),
+            K::WrongType { expected, found } => format!("expected {expected}, got {found}"),
+            K::NotFinite => "value must be a finite number".to_string(),
+            K::NotAnInteger { value } => format!("expected an integer, got {value}"),
+            K::TooSmall { value, min } => format!("must be at least {min}, got {value}"),
+            K::WrongLength { expected, actual, rule } => {
+                format!("expected {expected} values ({rule}), got {actual}")
+            }
+            K::KnotsDecreasing { value, previous } => {
+                format!("knots must be non-decreasing ({value} after {previous})")
+            }
+            K::KnotMultiplicity { value, multiplicity, order } => format!(
+                "knot {value} has multiplicity {multiplicity}, more than the order {order}"
+            ),
+            K::BadRange { detail } => detail.clone(),
+            K::ControlPoints { detail } => detail.clone(),
+            K::NonPositiveWeight { value } => format!("weights must be > 0, got {value}"),
+            K::TrimIncomplete { missing } => format!(
+                "trimcurves.* attributes are all-or-nothing; missing: {}",
+                missing.join(", ")
+            ),
+            K::BadSense { value } => format!("sense must be 0 or 1, got {value}"),
+            K::LoopGap { lp, curve, next, end, start, gap, tolerance } => format!(
+                "loop {lp}, curve {curve} ends at ({}, {}) but curve {next} starts at ({}, {}) (gap {}, allowed {})",
+                fmt_num(end.0),
+                fmt_num(end.1),
+                fmt_num(start.0),
+                fmt_num(start.1),
+                fmt_num(*gap),
+                fmt_num(*tolerance)
+            ),
+            K::SelfIntersection { lp, at } => format!(
+                "loop {lp} crosses itself near ({}, {})",
+                fmt_num(at.0),
+                fmt_num(at.1)
+            ),
+            K::LimitExceeded { what, value, limit } => {
+                format!("too many {what}: {value}, the limit is {limit}")
+            }
+        }
+    }
+}
+
+/// Formats a number compactly for messages (up to 6 significant digits).
+pub(crate) fn fmt_num(x: f64) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let s = format!("{:.6}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "0" || s == "-0" || x.abs() >= 1e9 {
+        format!("{x:e}")
+    } else {
+        s.to_string()
+    }
+}
+
+impl fmt::Display for ValidationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.index {
+            Some(i) => write!(f, "{}[{}]: {}", self.attribute, i, self.message()),
+            None => write!(f, "{}: {}", self.attribute, self.message()),
+        }
+    }
+}
+
+impl std::error::Error for ValidationError {}
+
+/// What a [`Warning`] is about.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// Fewer control points than the order: evaluated with order = count (D5).
+    ReducedOrder {
+        /// The declared order.
+        declared: usize,
+        /// The effective order.
+        effective: usize,
+    },
+    /// The kept region is empty: the mesh has no triangles.
+    EmptyKeptRegion,
+    /// A trim loop lies entirely outside the active range.
+    LoopOutsideRange {
+        /// Loop index (0-based).
+        lp: usize,
+    },
+}
+
+/// A problem that does not make the patch invalid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warning {
+    /// The attribute, as for [`ValidationError::attribute`].
+    pub attribute: String,
+    /// Index within the attribute, if any.
+    pub index: Option<usize>,
+    /// What it is about.
+    pub kind: WarningKind,
+}
+
+impl Warning {
+    /// A new warning.
+    pub fn new(attribute: impl Into<String>, index: Option<usize>, kind: WarningKind) -> Self {
+        Warning { attribute: attribute.into(), index, kind }
+    }
+    /// The message without the `attribute[index]: ` prefix.
+    #[must_use]
+    pub fn message(&self) -> String {
+        match &self.kind {
+            WarningKind::ReducedOrder { declared, effective } => format!(
+                "fewer control points than the order {declared}: evaluated with order {effective}"
+            ),
+            WarningKind::EmptyKeptRegion => {
+                "the trim loops keep nothing of the active range: the mesh is empty".to_string()
+            }
+            WarningKind::LoopOutsideRange { lp } => {
+                format!("loop {lp} lies entirely outside the active range")
+            }
+        }
+    }
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.index {
+            Some(i) => write!(f, "{}[{}]: {}", self.attribute, i, self.message()),
+            None => write!(f, "{}: {}", self.attribute, self.message()),
+        }
+    }
+}
+
+/// The full result of validation: every error and every warning.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Report {
+    /// Problems that make the patch invalid.
+    pub errors: Vec<ValidationError>,
+    /// Problems that do not.
+    pub warnings: Vec<Warning>,
+}
+
+impl Report {
+    /// Whether there are no errors.
+    #[must_use]
+    pub fn is_valid(&self) -> bool {
+        self.errors.is_empty()
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, e) in self.errors.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "{e}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Evaluation outside the active range (DECISIONS D8), or of a parameter that is not finite.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum EvalError {
+    /// The parameter lies outside its range.
+    OutOfRange {
+        /// `"u"`, `"v"` or `"t"`.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        min: f64,
+        /// The allowed range.
+        max: f64,
+    },
+}
+
+impl fmt::Display for EvalError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EvalError::OutOfRange { parameter, value, min, max } => write!(
+                f,
+                "{parameter} = {value} is outside the active range [{min}, {max}]"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for EvalError {}
+
+/// Any error of the crate.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// The input could not be read as the attribute form.
+    Parse(ParseError),
+    /// The patch is invalid; the report lists every problem.
+    Invalid(Report),
+    /// Evaluation failed.
+    Eval(EvalError),
+    /// Tessellation failed.
+    Tessellate(crate::tessellate::TessellateError),
+    /// Rendering a diagram failed.
+    Diagram(crate::diagram::DiagramError),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Parse(e) => e.fmt(f),
+            Error::Invalid(r) => r.fmt(f),
+            Error::Eval(e) => e.fmt(f),
+            Error::Tessellate(e) => e.fmt(f),
+            Error::Diagram(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<ParseError> for Error {
+    fn from(e: ParseError) -> Self {
+        Error::Parse(e)
+    }
+}
+impl From<Report> for Error {
+    fn from(r: Report) -> Self {
+        Error::Invalid(r)
+    }
+}
+impl From<EvalError> for Error {
+    fn from(e: EvalError) -> Self {
+        Error::Eval(e)
+    }
+}
+impl From<crate::tessellate::TessellateError> for Error {
+    fn from(e: crate::tessellate::TessellateError) -> Self {
+        Error::Tessellate(e)
+    }
+}
+impl From<crate::diagram::DiagramError> for Error {
+    fn from(e: crate::diagram::DiagramError) -> Self {
+        Error::Diagram(e)
+    }
+}

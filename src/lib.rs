@@ -1,0 +1,41 @@
+//! # nurbs-patch
+//!
+//! Validate, evaluate and triangulate **trimmed NURBS surface patches** given as the attributes
+//! of a renderer's `nurbs` node (`nu`, `nv`, `uorder`, `vorder`, `uknot`, `vknot`,
+//! `umin`..`vmax`, `P` or `Pw`, `trimcurves.*`), and draw their trim diagrams.
+//!
+//! The pipeline: JSON text ([`json`]) → [`RawPatch`] → validation ([`validate`]) → [`Patch`]
+//! → evaluation ([`Surface::evaluate`]) → trim loops ([`trim`]) → tessellation ([`tessellate`])
+//! → [`mesh`] exports; [`diagram`] draws the parameter space.
+//!
+//! ```
+//! # fn main() -> Result<(), nurbs_patch::Error> {
+//! let patch = nurbs_patch::Patch::from_json(r#"{
+//!     "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+//!     "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+//!     "P": [0,0,0, 1,0,0, 0,1,0, 1,1,1]
+//! }"#)?;
+//! let p = patch.surface().evaluate(0.5, 0.5)?;
+//! assert!((p.point.z - 0.25).abs() < 1e-15);
+//! # Ok(()) }
+//! ```
+#![deny(rustdoc::broken_intra_doc_links)]
+
+pub mod basis;
+pub mod curve;
+pub mod diagram;
+pub mod error;
+pub mod json;
+pub mod limits;
+pub mod model;
+pub mod surface;
+pub mod tessellate;
+pub mod trim;
+pub mod validate;
+
+pub use error::{
+    Error, EvalError, ParseError, Report, ValidationError, ValidationErrorKind, Warning, WarningKind,
+};
+pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, TrimCurve, TrimLoop};
+pub use surface::{SurfaceDerivatives, SurfacePoint};
+pub use validate::{validate_json, validate_value};

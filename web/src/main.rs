@@ -1,0 +1,2 @@
+//! The nurbs-patch web editor (filled by the editor issue).
+fn main() {}
