@@ -32,6 +32,8 @@ pub mod surface;
 pub mod tessellate;
 pub mod trim;
 pub mod validate;
+#[cfg(feature = "wasm")]
+pub mod wasm;
 
 pub use error::{
     Error, EvalError, ParseError, Report, ValidationError, ValidationErrorKind, Warning, WarningKind,

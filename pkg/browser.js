@@ -1,0 +1,7 @@
+// Browser and bundler entry of nurbs-patch: fetches and instantiates the WebAssembly module with
+// top-level await, once, when the module is first imported.
+import init from './dist/nurbs_patch.js';
+
+await init({ module_or_path: new URL('./dist/nurbs_patch_bg.wasm', import.meta.url) });
+
+export { NurbsPatch, validate } from './dist/nurbs_patch.js';

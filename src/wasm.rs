@@ -1,0 +1,307 @@
+//! The wasm-bindgen layer of the npm package `nurbs-patch` (feature `wasm`).
+//!
+//! Conversions only: JavaScript values in ([`from_js`]), plain objects and typed arrays out.
+//! Every export returns a `Result`, so bad input is a JavaScript `Error` (never a trap). Thrown
+//! errors carry `.errors` (`[{attribute, index, kind, message}]`) and `.warnings`; `validate`
+//! never throws. The package's `index.d.ts` documents the JavaScript API.
+
+mod from_js;
+
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
+use wasm_bindgen::prelude::*;
+
+use crate::error::{Report, ValidationError, Warning};
+use crate::model::Patch;
+use from_js::{read_array, read_patch, type_phrase, Input};
+
+/// Largest grid accepted by `evaluateGrid` (points): the result holds 6 doubles per point.
+pub const MAX_GRID_POINTS: usize = 1 << 22;
+
+/// Installs the panic hook when the module is instantiated (a panic would be a bug: the core
+/// does not panic on any input; with `panic = "abort"` it would trap, and the hook logs why).
+#[wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// A validated patch (JavaScript class `NurbsPatch`).
+#[wasm_bindgen]
+pub struct NurbsPatch {
+    patch: Patch,
+}
+
+fn set(obj: &JsValue, key: &str, value: impl Into<JsValue>) {
+    // Setting a property of a fresh plain object cannot fail.
+    let _ = Reflect::set(obj, &JsValue::from_str(key), &value.into());
+}
+
+fn opt_index(i: Option<usize>) -> JsValue {
+    i.map_or(JsValue::NULL, |i| JsValue::from_f64(i as f64))
+}
+
+/// The variant name of an error kind (`WrongLength`, ...), from its `Debug` form.
+fn kind_name(debug: String) -> String {
+    debug.chars().take_while(char::is_ascii_alphanumeric).collect()
+}
+
+fn problem(attribute: Option<&str>, index: Option<usize>, kind: &str, message: &str) -> JsValue {
+    let o: JsValue = Object::new().into();
+    set(&o, "attribute", attribute.map_or(JsValue::NULL, JsValue::from_str));
+    set(&o, "index", opt_index(index));
+    set(&o, "kind", kind);
+    set(&o, "message", message);
+    o
+}
+
+fn errors_array(errors: &[ValidationError]) -> Array {
+    errors
+        .iter()
+        .map(|e| problem(Some(&e.attribute), e.index, &kind_name(format!("{:?}", e.kind)), &e.to_string()))
+        .collect()
+}
+
+fn warnings_array(warnings: &[Warning]) -> Array {
+    warnings
+        .iter()
+        .map(|w| problem(Some(&w.attribute), w.index, &kind_name(format!("{:?}", w.kind)), &w.to_string()))
+        .collect()
+}
+
+fn report_object(report: &Report) -> JsValue {
+    let o: JsValue = Object::new().into();
+    set(&o, "valid", report.is_valid());
+    set(&o, "errors", errors_array(&report.errors));
+    set(&o, "warnings", warnings_array(&report.warnings));
+    o
+}
+
+/// An `Error` with `.errors` and `.warnings` arrays.
+fn js_error(message: &str, errors: Array, warnings: Array) -> JsValue {
+    let e: JsValue = js_sys::Error::new(message).into();
+    set(&e, "errors", errors);
+    set(&e, "warnings", warnings);
+    e
+}
+
+/// An `Error` about one attribute or parameter (`attribute` is `None` for unreadable input).
+fn simple_error(attribute: Option<&str>, kind: &str, message: &str) -> JsValue {
+    let errors = Array::of1(&problem(attribute, None, kind, message));
+    js_error(message, errors, Array::new())
+}
+
+fn invalid_error(report: &Report) -> JsValue {
+    let n = report.errors.len();
+    let mut msg = format!("invalid nurbs patch ({n} error{}):", if n == 1 { "" } else { "s" });
+    for e in &report.errors {
+        msg.push_str("\n  ");
+        msg.push_str(&e.to_string());
+    }
+    js_error(&msg, errors_array(&report.errors), warnings_array(&report.warnings))
+}
+
+fn crate_error(e: &crate::Error) -> JsValue {
+    use crate::Error as E;
+    match e {
+        E::Invalid(r) => invalid_error(r),
+        E::Parse(p) => simple_error(None, &kind_name(format!("{p:?}")), &e.to_string()),
+        E::Eval(crate::EvalError::OutOfRange { parameter, .. }) => {
+            simple_error(Some(parameter), "OutOfRange", &e.to_string())
+        }
+        other => simple_error(None, "Error", &other.to_string()),
+    }
+}
+
+/// Reads and validates a JSON string or a plain object.
+fn patch_from_js(input: &JsValue) -> Result<Patch, crate::Error> {
+    match read_patch(input)? {
+        Input::Text(text) => Patch::from_json(&text),
+        Input::Raw(raw, errors) => Ok(crate::validate::validate_raw(raw, errors)?),
+    }
+}
+
+/// Validates a JSON string or a plain object and returns `{valid, errors, warnings}`; never
+/// throws (unreadable input is a report with one error whose `attribute` is `null`).
+#[wasm_bindgen]
+pub fn validate(input: &JsValue) -> JsValue {
+    let report = match read_patch(input) {
+        Err(p) => {
+            let o: JsValue = Object::new().into();
+            set(&o, "valid", false);
+            let msg = p.to_string();
+            set(&o, "errors", Array::of1(&problem(None, None, &kind_name(format!("{p:?}")), &msg)));
+            set(&o, "warnings", Array::new());
+            return o;
+        }
+        Ok(Input::Text(text)) => match crate::validate_json(&text) {
+            Ok(r) => r,
+            Err(p) => {
+                let msg = p.to_string();
+                let o: JsValue = Object::new().into();
+                set(&o, "valid", false);
+                set(&o, "errors", Array::of1(&problem(None, None, &kind_name(format!("{p:?}")), &msg)));
+                set(&o, "warnings", Array::new());
+                return o;
+            }
+        },
+        Ok(Input::Raw(raw, errors)) => match crate::validate::validate_raw(raw, errors) {
+            Ok(p) => Report { errors: Vec::new(), warnings: p.warnings().to_vec() },
+            Err(r) => r,
+        },
+    };
+    report_object(&report)
+}
+
+/// A number argument named `name`: a JavaScript number, finite.
+fn number_arg(name: &str, v: &JsValue) -> Result<f64, JsValue> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        Some(x) => Err(simple_error(Some(name), "NotFinite", &format!("{name}: must be a finite number, got {x}"))),
+        None => Err(simple_error(
+            Some(name),
+            "WrongType",
+            &format!("{name}: expected a number, got {}", type_phrase(v)),
+        )),
+    }
+}
+
+fn vec3(a: glam::DVec3) -> Array {
+    Array::of3(&a.x.into(), &a.y.into(), &a.z.into())
+}
+
+fn flatten(points: &[[f64; 3]]) -> Vec<f64> {
+    points.iter().flatten().copied().collect()
+}
+
+#[wasm_bindgen]
+impl NurbsPatch {
+    /// Parses and validates a JSON string or a plain object (arrays may be typed arrays).
+    /// Throws an `Error` listing every problem, with `.errors` and `.warnings`.
+    #[wasm_bindgen(js_name = fromJSON)]
+    pub fn from_json(input: &JsValue) -> Result<NurbsPatch, JsValue> {
+        patch_from_js(input).map(|patch| NurbsPatch { patch }).map_err(|e| crate_error(&e))
+    }
+
+    /// The attribute form as a plain object (so `JSON.stringify(patch)` gives the JSON text).
+    #[wasm_bindgen(js_name = toJSON)]
+    pub fn to_json(&self) -> Result<JsValue, JsValue> {
+        js_sys::JSON::parse(&self.patch.to_json())
+    }
+
+    /// The warnings validation reported, as `[{attribute, index, kind, message}]`.
+    #[wasm_bindgen(getter)]
+    pub fn warnings(&self) -> Array {
+        warnings_array(self.patch.warnings())
+    }
+
+    /// The active range along u as `[min, max]`.
+    #[wasm_bindgen(getter, js_name = uRange)]
+    pub fn u_range(&self) -> Array {
+        let r = self.patch.surface().u_range();
+        Array::of2(&r.min.into(), &r.max.into())
+    }
+
+    /// The active range along v as `[min, max]`.
+    #[wasm_bindgen(getter, js_name = vRange)]
+    pub fn v_range(&self) -> Array {
+        let r = self.patch.surface().v_range();
+        Array::of2(&r.min.into(), &r.max.into())
+    }
+
+    /// Whether the patch has `Pw` (rational) control points.
+    #[wasm_bindgen(getter, js_name = isRational)]
+    pub fn is_rational(&self) -> bool {
+        self.patch.surface().is_rational()
+    }
+
+    /// The number of trim loops.
+    #[wasm_bindgen(getter, js_name = loopCount)]
+    pub fn loop_count(&self) -> usize {
+        self.patch.loops().len()
+    }
+
+    /// `{point, du, dv, normal}` (each `[x, y, z]`) at `(u, v)` of the untrimmed surface.
+    /// Throws an `Error` naming `u` or `v` outside the active range.
+    pub fn evaluate(&self, u: &JsValue, v: &JsValue) -> Result<JsValue, JsValue> {
+        let (u, v) = (number_arg("u", u)?, number_arg("v", v)?);
+        let p = self
+            .patch
+            .surface()
+            .evaluate(u, v)
+            .map_err(|e| crate_error(&crate::Error::Eval(e)))?;
+        let o: JsValue = Object::new().into();
+        set(&o, "point", vec3(p.point));
+        set(&o, "du", vec3(p.du));
+        set(&o, "dv", vec3(p.dv));
+        set(&o, "normal", vec3(p.normal));
+        Ok(o)
+    }
+
+    /// Points and normals on the grid `us × vs` (u fastest: point `j * us.length + i` is at
+    /// `(us[i], vs[j])`), as `{points, normals}` Float64Arrays of 3 values per point.
+    #[wasm_bindgen(js_name = evaluateGrid)]
+    pub fn evaluate_grid(&self, us: &JsValue, vs: &JsValue) -> Result<JsValue, JsValue> {
+        let mut errors = Vec::new();
+        let us = read_array("us", us, &mut errors);
+        let vs = read_array("vs", vs, &mut errors);
+        let (Some(us), Some(vs)) = (us, vs) else {
+            return Err(invalid_args(&errors));
+        };
+        let n = us.len().saturating_mul(vs.len());
+        if n > MAX_GRID_POINTS {
+            return Err(simple_error(
+                Some("us"),
+                "LimitExceeded",
+                &format!("us, vs: a {}x{} grid has more than {MAX_GRID_POINTS} points", us.len(), vs.len()),
+            ));
+        }
+        let s = self.patch.surface();
+        for (name, ts, r) in [("u", &us, s.u_range()), ("v", &vs, s.v_range())] {
+            if let Some((i, &t)) = ts.iter().enumerate().find(|(_, &t)| !(t >= r.min && t <= r.max)) {
+                let attr = if name == "u" { "us" } else { "vs" };
+                let err = ValidationError::new(
+                    attr,
+                    Some(i),
+                    crate::ValidationErrorKind::BadRange {
+                        detail: format!("{name} = {t} is outside the active range [{}, {}]", r.min, r.max),
+                    },
+                );
+                return Err(invalid_args(&[err]));
+            }
+        }
+        let mut points = Vec::with_capacity(3 * n);
+        let mut normals = Vec::with_capacity(3 * n);
+        for &v in &vs {
+            for &u in &us {
+                let p = s.evaluate_unchecked(u, v);
+                points.extend_from_slice(&p.point.to_array());
+                normals.extend_from_slice(&p.normal.to_array());
+            }
+        }
+        let o: JsValue = Object::new().into();
+        set(&o, "points", Float64Array::new_from_slice(&points));
+        set(&o, "normals", Float64Array::new_from_slice(&normals));
+        Ok(o)
+    }
+}
+
+/// An `Error` for bad arguments (not patch attributes), listing each problem.
+fn invalid_args(errors: &[ValidationError]) -> JsValue {
+    let msg = errors.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n");
+    js_error(&msg, errors_array(errors), Array::new())
+}
+
+#[allow(dead_code)]
+fn typed_f32(xs: &[[f64; 3]]) -> Float32Array {
+    let v: Vec<f32> = xs.iter().flatten().map(|&x| x as f32).collect();
+    Float32Array::new_from_slice(&v)
+}
+
+#[allow(dead_code)]
+fn typed_u32(xs: &[u32]) -> Uint32Array {
+    Uint32Array::new_from_slice(xs)
+}
+
+#[allow(dead_code)]
+fn typed_f64(xs: &[[f64; 3]]) -> Float64Array {
+    Float64Array::new_from_slice(&flatten(xs))
+}
