@@ -25,8 +25,10 @@ pub mod basis;
 pub mod curve;
 pub mod diagram;
 pub mod error;
+pub mod export;
 pub mod json;
 pub mod limits;
+pub mod mesh;
 pub mod model;
 pub mod surface;
 pub mod tessellate;
@@ -39,3 +41,6 @@ pub use error::{
 pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, TrimCurve, TrimLoop};
 pub use surface::{SurfaceDerivatives, SurfacePoint};
 pub use validate::{validate_json, validate_value};
+pub use mesh::{Mesh, MeshDefect};
+pub use tessellate::{default_tolerance, tessellate, TessellateError, TessellateOptions};
+pub use trim::{CurveParam, FlatLoop, TrimRegion};

@@ -1,6 +1,102 @@
-//! Trimmed tessellation to a guaranteed 3D tolerance (filled by the triangulation issue).
+//! Trimmed tessellation to a guaranteed 3D tolerance.
+//!
+//! [`tessellate`] turns a [`Patch`] into a [`Mesh`]:
+//! 1. the trim loops are flattened ([`TrimRegion`]) so the boundary stays within the tolerance
+//!    of the true trimmed edge `S(C(t))`, and the range sides are flattened likewise;
+//! 2. a constrained Delaunay triangulation (spade) of the active range takes the range sides and
+//!    the loops (clipped to the range, split where they cross) as constraints
+//!    ([`cdt`](self));
+//! 3. faces are classified by the D6 rule ([`TrimRegion::contains`]);
+//! 4. kept triangles are refined by Delaunay point insertion until every triangle is within the
+//!    tolerance of the surface ([`refine`](self));
+//! 5. the kept triangles become the mesh, with exact surface points and normals.
+//!
+//! # Tolerance
+//! The tolerance is **absolute, in model units** (DECISIONS D7): the largest allowed distance
+//! between a point of a mesh triangle and the surface point with the same (u, v)
+//! (`|lerp(P) - S(lerp(uv))|`, which bounds the distance to the surface). The default is
+//! [`default_tolerance`]: 1e-3 of the diagonal of the control points' bounding box. Halving the
+//! tolerance roughly doubles the triangle count (the count grows like `1 / T` for smooth
+//! surfaces); the time grows a little faster than the count.
+//!
+//! The error of a triangle is measured at its three edge midpoints and its centroid, plus the
+//! values of the quadratic error model those determine at three more interior points; the
+//! refinement drives it below [`TessellateOptions::SAFETY`] times the tolerance so that the
+//! true maximum, between the samples, stays within the tolerance. The measured maximum is
+//! reported in [`Mesh::max_deviation`].
+
+pub(crate) mod cdt;
+mod refine;
 
 use std::fmt;
+
+use crate::mesh::Mesh;
+use crate::model::{Patch, Surface};
+use crate::trim::TrimRegion;
+
+/// The default tolerance for a surface: 1e-3 of the diagonal of its control points' bounding
+/// box (1e-3 if all control points coincide).
+#[must_use]
+pub fn default_tolerance(surface: &Surface) -> f64 {
+    let (lo, hi) = surface.control_bounds();
+    let d = lo.distance(hi);
+    if d > 0.0 && d.is_finite() {
+        1e-3 * d
+    } else {
+        1e-3
+    }
+}
+
+/// Options of [`tessellate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct TessellateOptions {
+    /// The largest allowed distance between the mesh and the surface, in model units (see
+    /// [# Tolerance](self)). Default `None`: [`default_tolerance`].
+    pub tolerance: Option<f64>,
+    /// The longest allowed triangle edge in 3D, in model units. Default `None`: no limit.
+    pub max_edge: Option<f64>,
+    /// The largest number of triangles; tessellation fails with
+    /// [`TessellateError::TooManyTriangles`] before allocating more. Default
+    /// [`TessellateOptions::DEFAULT_MAX_TRIANGLES`].
+    pub max_triangles: usize,
+}
+
+impl TessellateOptions {
+    /// Default triangle budget: 2 million (about 100 MB of mesh data in f64).
+    pub const DEFAULT_MAX_TRIANGLES: usize = 2_000_000;
+    /// The refinement drives each triangle's measured error below this fraction of the
+    /// tolerance, so that the error between the measured points stays within it.
+    pub const SAFETY: f64 = 0.9;
+    /// The default options.
+    pub const DEFAULT: TessellateOptions =
+        TessellateOptions { tolerance: None, max_edge: None, max_triangles: Self::DEFAULT_MAX_TRIANGLES };
+
+    /// Sets the tolerance (model units).
+    #[must_use]
+    pub const fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = Some(tolerance);
+        self
+    }
+    /// Sets the longest allowed 3D edge (model units).
+    #[must_use]
+    pub const fn with_max_edge(mut self, max_edge: f64) -> Self {
+        self.max_edge = Some(max_edge);
+        self
+    }
+    /// Sets the triangle budget.
+    #[must_use]
+    pub const fn with_max_triangles(mut self, max_triangles: usize) -> Self {
+        self.max_triangles = max_triangles;
+        self
+    }
+}
+
+impl Default for TessellateOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
 
 /// Why tessellation failed.
 #[derive(Clone, Debug, PartialEq)]
@@ -10,6 +106,18 @@ pub enum TessellateError {
     BadTolerance {
         /// The value given.
         value: f64,
+    },
+    /// The maximum edge length is NaN, infinite, zero or negative.
+    BadMaxEdge {
+        /// The value given.
+        value: f64,
+    },
+    /// Reaching the tolerance needs more triangles than the budget allows.
+    TooManyTriangles {
+        /// The budget ([`TessellateOptions::max_triangles`]).
+        limit: usize,
+        /// How many triangles were about to be made.
+        needed: usize,
     },
     /// A bug: please file an issue.
     Internal {
@@ -24,6 +132,13 @@ impl fmt::Display for TessellateError {
             TessellateError::BadTolerance { value } => {
                 write!(f, "tolerance: must be a finite number > 0, got {value}")
             }
+            TessellateError::BadMaxEdge { value } => {
+                write!(f, "max_edge: must be a finite number > 0, got {value}")
+            }
+            TessellateError::TooManyTriangles { limit, needed } => write!(
+                f,
+                "max_triangles: reaching the tolerance needs more than {limit} triangles (about {needed} so far); raise the tolerance or the budget"
+            ),
             TessellateError::Internal { detail } => {
                 write!(f, "internal error (please file an issue): {detail}")
             }
@@ -32,3 +147,61 @@ impl fmt::Display for TessellateError {
 }
 
 impl std::error::Error for TessellateError {}
+
+/// Tessellates a patch to the options' tolerance. See the [module docs](self).
+///
+/// An empty kept region gives a mesh with no triangles (not an error).
+///
+/// # Errors
+/// [`TessellateError::BadTolerance`] / [`TessellateError::BadMaxEdge`] for an option that is not
+/// finite and positive, [`TessellateError::TooManyTriangles`] when the budget would be exceeded.
+///
+/// # Examples
+/// ```
+/// # fn main() -> Result<(), nurbs_patch::Error> {
+/// use nurbs_patch::{tessellate, Patch, TessellateOptions};
+/// let patch = Patch::from_json(r#"{
+///     "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+///     "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+///     "P": [0,0,0, 1,0,0, 0,1,0, 1,1,1]
+/// }"#)?;
+/// let mesh = tessellate(&patch, &TessellateOptions::DEFAULT.with_tolerance(1e-3))?;
+/// assert!(mesh.max_deviation <= 1e-3);
+/// assert_eq!(mesh.indices.len() % 3, 0);
+/// # Ok(()) }
+/// ```
+pub fn tessellate(patch: &Patch, options: &TessellateOptions) -> Result<Mesh, TessellateError> {
+    let tolerance = match options.tolerance {
+        None => default_tolerance(patch.surface()),
+        Some(t) if t.is_finite() && t > 0.0 => t,
+        Some(t) => return Err(TessellateError::BadTolerance { value: t }),
+    };
+    if let Some(l) = options.max_edge {
+        if !(l.is_finite() && l > 0.0) {
+            return Err(TessellateError::BadMaxEdge { value: l });
+        }
+    }
+    refine::run(patch, tolerance, options)
+}
+
+/// Tessellates and also returns the trim region it used (for callers that draw or classify
+/// with the same flattened loops).
+///
+/// # Errors
+/// As [`tessellate`].
+pub fn tessellate_with_region(
+    patch: &Patch,
+    options: &TessellateOptions,
+) -> Result<(Mesh, TrimRegion), TessellateError> {
+    let tolerance = match options.tolerance {
+        None => default_tolerance(patch.surface()),
+        Some(t) if t.is_finite() && t > 0.0 => t,
+        Some(t) => return Err(TessellateError::BadTolerance { value: t }),
+    };
+    if let Some(l) = options.max_edge {
+        if !(l.is_finite() && l > 0.0) {
+            return Err(TessellateError::BadMaxEdge { value: l });
+        }
+    }
+    refine::run_with_region(patch, tolerance, options)
+}

@@ -1,11 +1,315 @@
 //! Trim loops: flattening to polylines, containment and nesting, the kept-region rule of
-//! DECISIONS D6, and crossing detection. (Filled by the triangulation issue.)
+//! DECISIONS D6, and crossing detection.
+//!
+//! [`TrimRegion`] is the one classification of the parameter plane used by the whole crate: the
+//! tessellator removes triangles with it, the diagram fills the same region.
+//!
+//! # Tolerance
+//! [`TrimRegion::new`] takes a tolerance in **3D model units**: each trim curve `C(t)` is
+//! flattened until its image on the surface, `S(C(t))`, stays within the tolerance of the
+//! polyline's image (see [`flatten`](self) for the criteria). The uv polyline also stays within
+//! `tolerance * (uv range diagonal / control-point box diagonal)` of the curve in uv, so the
+//! region converges in uv too where the surface collapses. A good default is
+//! [`crate::tessellate::default_tolerance`] (1e-3 of the control points' box diagonal). The
+//! number of polyline points grows like `1 / sqrt(tolerance)` for smooth curves.
+//!
+//! # The kept region (D6)
+//! - A point's side of a loop is decided by the **even-odd** rule on the loop's polyline, so the
+//!   direction of a loop never matters; points exactly on a polyline count as inside it.
+//! - **Containment between loops** (for depths): loop `j` contains loop `i` when no point of
+//!   `i`'s polyline is strictly outside `j` and no segment of `i` leaves `j` (touching is
+//!   containment, crossing is not). So two loops that cross do not contain each other; where
+//!   they overlap, the usual rule applies (the same depth: removal wins).
+//! - A loop's depth is the number of other loops containing it. For a point, among the loops
+//!   containing it, the deepest decide: removed if any of them has sense 1, kept if all have
+//!   sense 0; a point in no loop is kept only if no depth-0 loop has sense 0.
+//! - The result is intersected with the active range (closed rectangle).
 
-use crate::error::{ValidationError, Warning};
-use crate::model::Patch;
+mod flatten;
+pub(crate) mod intersect;
+pub(crate) mod region;
+
+use std::sync::OnceLock;
+
+use glam::{DVec2, DVec3};
+
+pub(crate) use flatten::{
+    flatten_segment, surface_point, FlattenCriteria, FlatPoint,
+};
+
+use crate::error::{ValidationError, ValidationErrorKind, Warning, WarningKind};
+use crate::model::{Interval, Patch, Sense, Surface};
+
+/// Largest number of polyline points [`TrimRegion::new`] produces in total (flattening stops
+/// refining, never fails, when it is reached).
+pub const MAX_FLAT_POINTS: usize = 1 << 20;
+
+/// Where a polyline vertex lies on its trim curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurveParam {
+    /// Index of the curve within its loop.
+    pub curve: usize,
+    /// The curve parameter `t` (within the curve's `[min, max]`).
+    pub t: f64,
+}
+
+/// One flattened trim loop: a closed polyline in (u, v).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlatLoop {
+    /// The polyline's points in (u, v), in the loop's own direction. The loop is closed: the
+    /// segment from the last point back to the first is implied (the first point is not
+    /// repeated). Consecutive curves share their joint point exactly.
+    pub points: Vec<DVec2>,
+    /// For each point, the curve it starts and the parameter on it: the segment from point `k`
+    /// to point `k + 1` lies on curve `params[k].curve`, from `params[k].t` to the next point's
+    /// parameter (or the curve's `max` where the next point starts another curve).
+    pub params: Vec<CurveParam>,
+    /// The 3D image `S(uv)` of each point (uv clamped to the active range).
+    pub(crate) positions: Vec<DVec3>,
+    /// The loop's sense.
+    pub sense: Sense,
+    /// The number of other loops containing this one (D6).
+    pub depth: usize,
+    /// The loop's index in the patch (`trimcurves` order).
+    pub index: usize,
+    pub(crate) min: DVec2,
+    pub(crate) max: DVec2,
+}
+
+impl FlatLoop {
+    /// The polyline's bounding box `(min, max)` in (u, v).
+    #[must_use]
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        (self.min, self.max)
+    }
+}
+
+/// The kept region of a patch (DECISIONS D6 intersected with the active range), with the
+/// flattened loops it is made of. See the [module docs](self) for the rule and the tolerance.
+#[derive(Debug)]
+pub struct TrimRegion {
+    pub(crate) loops: Vec<FlatLoop>,
+    pub(crate) urange: Interval,
+    pub(crate) vrange: Interval,
+    /// Some depth-0 loop has sense 0 (so points in no loop are removed).
+    pub(crate) outer_keep_inside: bool,
+    pub(crate) self_crossings: Vec<(usize, DVec2)>,
+    pub(crate) meets: Vec<(usize, usize)>,
+    pub(crate) tolerance: f64,
+    empty: OnceLock<bool>,
+}
+
+/// The flattening criteria for a tolerance on a surface (see the module docs).
+pub(crate) fn criteria_for(surface: &Surface, tol3d: f64, max_edge: Option<f64>) -> FlattenCriteria {
+    let (lo, hi) = surface.control_bounds();
+    let model = lo.distance(hi);
+    let range = surface.range_diagonal();
+    let tol_uv = if model > 0.0 && model.is_finite() { tol3d * range / model } else { 1e-3 * range };
+    FlattenCriteria { tol3d, tol_uv, max_edge: max_edge.unwrap_or(f64::INFINITY) }
+}
+
+impl TrimRegion {
+    /// Flattens the patch's loops to `tolerance` (3D model units, see [# Tolerance](self)) and
+    /// computes their depths. A tolerance that is not finite and positive is replaced by
+    /// [`crate::tessellate::default_tolerance`].
+    #[must_use]
+    pub fn new(patch: &Patch, tolerance: f64) -> TrimRegion {
+        let tol = if tolerance.is_finite() && tolerance > 0.0 {
+            tolerance
+        } else {
+            crate::tessellate::default_tolerance(patch.surface())
+        };
+        let c = criteria_for(patch.surface(), tol, None);
+        let mut budget = MAX_FLAT_POINTS;
+        Self::build(patch, &c, &mut budget)
+    }
+
+    /// Flattens with explicit criteria and a point budget (decremented; flattening gets coarser
+    /// when it runs out).
+    pub(crate) fn build(patch: &Patch, c: &FlattenCriteria, budget: &mut usize) -> TrimRegion {
+        let surface = patch.surface();
+        let mut loops = Vec::with_capacity(patch.loops().len());
+        for (index, lp) in patch.loops().iter().enumerate() {
+            let mut pts: Vec<FlatPoint> = Vec::new();
+            let mut params: Vec<CurveParam> = Vec::new();
+            let nc = lp.curves().len();
+            for (ci, curve) in lp.curves().iter().enumerate() {
+                let flat = flatten::flatten_curve(surface, curve, c, budget);
+                let last = flat.len().saturating_sub(1);
+                for (k, fp) in flat.into_iter().enumerate() {
+                    // The joint with the previous curve is that curve's end point (snapped);
+                    // the last curve's end is the first curve's start.
+                    if (k == 0 && ci > 0) || (k == last && ci == nc - 1) {
+                        continue;
+                    }
+                    // The first point of curve ci (>0) was skipped: the previous curve's end
+                    // point starts curve ci instead.
+                    if k == last {
+                        pts.push(fp);
+                        params.push(CurveParam { curve: ci + 1, t: lp.curves()[ci + 1].range().min });
+                        continue;
+                    }
+                    pts.push(fp);
+                    params.push(CurveParam { curve: ci, t: fp.t });
+                }
+            }
+            // Drop exact consecutive duplicates (zero-length segments).
+            let mut points: Vec<DVec2> = Vec::with_capacity(pts.len());
+            let mut positions = Vec::with_capacity(pts.len());
+            let mut kept_params = Vec::with_capacity(pts.len());
+            for (fp, pr) in pts.iter().zip(params) {
+                if points.last() == Some(&fp.uv) {
+                    continue;
+                }
+                points.push(fp.uv);
+                positions.push(fp.p3);
+                kept_params.push(pr);
+            }
+            while points.len() > 1 && points.last() == points.first() {
+                points.pop();
+                positions.pop();
+                kept_params.pop();
+            }
+            let mut min = DVec2::splat(f64::INFINITY);
+            let mut max = DVec2::splat(f64::NEG_INFINITY);
+            for &p in &points {
+                min = min.min(p);
+                max = max.max(p);
+            }
+            loops.push(FlatLoop {
+                points,
+                params: kept_params,
+                positions,
+                sense: lp.sense(),
+                depth: 0,
+                index,
+                min,
+                max,
+            });
+        }
+        let polys: Vec<&[DVec2]> = loops.iter().map(|l| l.points.as_slice()).collect();
+        let crossings = intersect::find_crossings(&polys);
+        region::compute_depths(&mut loops, &crossings.pairs);
+        let outer_keep_inside = loops.iter().any(|l| l.depth == 0 && l.sense == Sense::KeepInside);
+        TrimRegion {
+            loops,
+            urange: surface.u_range(),
+            vrange: surface.v_range(),
+            outer_keep_inside,
+            self_crossings: crossings.self_crossing,
+            meets: crossings.pairs,
+            tolerance: c.tol3d,
+            empty: OnceLock::new(),
+        }
+    }
+
+    /// Whether `uv` is kept: the D6 rule intersected with the (closed) active range. This is the
+    /// crate's one classification of the parameter plane.
+    #[must_use]
+    pub fn contains(&self, uv: DVec2) -> bool {
+        self.in_range(uv) && self.rule(uv)
+    }
+
+    /// Whether `uv` lies in the closed active range.
+    #[must_use]
+    pub fn in_range(&self, uv: DVec2) -> bool {
+        self.urange.contains(uv.x) && self.vrange.contains(uv.y)
+    }
+
+    /// The flattened loops, in the patch's order.
+    #[must_use]
+    pub fn loops(&self) -> &[FlatLoop] {
+        &self.loops
+    }
+
+    /// Pairs `(i, j)`, `i < j`, of loops whose polylines meet (touch or cross).
+    #[must_use]
+    pub fn meeting_pairs(&self) -> &[(usize, usize)] {
+        &self.meets
+    }
+
+    /// The 3D tolerance the loops were flattened to.
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The active range `(u, v)`.
+    #[must_use]
+    pub fn range(&self) -> (Interval, Interval) {
+        (self.urange, self.vrange)
+    }
+
+    /// Whether the kept region is empty (no area left). Exact for the flattened loops: it
+    /// triangulates the range with the loops as constraints and classifies every piece.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        *self.empty.get_or_init(|| !crate::tessellate::cdt::any_kept_area(self))
+    }
+
+    /// Whether loop `lp` (patch index) lies entirely outside the active range without enclosing
+    /// it.
+    #[must_use]
+    pub fn loop_outside_range(&self, lp: usize) -> bool {
+        let Some(l) = self.loops.get(lp) else { return false };
+        if l.points.is_empty() {
+            return true;
+        }
+        let (ur, vr) = (self.urange, self.vrange);
+        if l.max.x < ur.min || l.min.x > ur.max || l.max.y < vr.min || l.min.y > vr.max {
+            return true;
+        }
+        if l.points.iter().any(|&p| self.in_range(p)) {
+            return false;
+        }
+        let c = [
+            DVec2::new(ur.min, vr.min),
+            DVec2::new(ur.max, vr.min),
+            DVec2::new(ur.max, vr.max),
+            DVec2::new(ur.min, vr.max),
+        ];
+        let n = l.points.len();
+        for i in 0..n {
+            let (a, b) = (l.points[i], l.points[(i + 1) % n]);
+            for k in 0..4 {
+                if intersect::segments_meet(a, b, c[k], c[(k + 1) % 4]).is_some() {
+                    return false;
+                }
+            }
+        }
+        !l.contains(DVec2::new(ur.mid(), vr.mid()))
+    }
+}
 
 /// Loop-level checks that need flattened curves: a loop crossing itself (error), a loop entirely
 /// outside the active range and an empty kept region (warnings). Called by validation.
-pub(crate) fn check_loops(_patch: &Patch) -> (Vec<ValidationError>, Vec<Warning>) {
-    (Vec::new(), Vec::new())
+pub(crate) fn check_loops(patch: &Patch) -> (Vec<ValidationError>, Vec<Warning>) {
+    let mut errors = Vec::new();
+    let mut warnings = Vec::new();
+    if patch.loops().is_empty() {
+        return (errors, warnings);
+    }
+    let region = TrimRegion::new(patch, crate::tessellate::default_tolerance(patch.surface()));
+    for &(lp, at) in &region.self_crossings {
+        errors.push(ValidationError::new(
+            "trimcurves",
+            None,
+            ValidationErrorKind::SelfIntersection { lp, at: (at.x, at.y) },
+        ));
+    }
+    if !errors.is_empty() {
+        return (errors, warnings);
+    }
+    for lp in 0..region.loops.len() {
+        if region.loop_outside_range(lp) {
+            warnings.push(Warning::new("trimcurves", None, WarningKind::LoopOutsideRange { lp }));
+        }
+    }
+    if region.is_empty() {
+        warnings.push(Warning::new("trimcurves", None, WarningKind::EmptyKeptRegion));
+    }
+    (errors, warnings)
 }
+
+#[cfg(test)]
+mod tests;

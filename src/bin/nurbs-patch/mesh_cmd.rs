@@ -1,0 +1,100 @@
+//! `nurbs-patch mesh PATCH.json [--tolerance T] [--max-edge L] [--max-triangles N]
+//! [--format json|obj|glb|stl] -o OUT`
+
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use nurbs_patch::export::Format;
+use nurbs_patch::{tessellate, TessellateOptions};
+
+use super::common::{self, EXIT_INVALID};
+
+/// Arguments of `mesh`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The patch JSON file (`-` reads stdin).
+    patch: String,
+    /// Largest distance between mesh and surface, in model units (default: 1e-3 of the control
+    /// points' bounding-box diagonal).
+    #[arg(long)]
+    tolerance: Option<f64>,
+    /// Longest allowed triangle edge in 3D, in model units.
+    #[arg(long = "max-edge")]
+    max_edge: Option<f64>,
+    /// Fail instead of making more triangles than this.
+    #[arg(long = "max-triangles", default_value_t = TessellateOptions::DEFAULT_MAX_TRIANGLES)]
+    max_triangles: usize,
+    /// Output format: json, obj, glb or stl (default: from the output file's extension).
+    #[arg(long)]
+    format: Option<String>,
+    /// Output file (`-` writes to stdout).
+    #[arg(short = 'o', long = "output")]
+    output: String,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let format = match &args.format {
+        Some(f) => match Format::from_name(f) {
+            Some(f) => f,
+            None => {
+                eprintln!("error: --format: unknown format {f:?}; use json, obj, glb or stl");
+                return ExitCode::from(EXIT_INVALID);
+            }
+        },
+        None => {
+            let ext = std::path::Path::new(&args.output).extension().and_then(|e| e.to_str());
+            match ext.and_then(Format::from_name) {
+                Some(f) => f,
+                None if args.output == "-" => Format::Json,
+                None => {
+                    eprintln!(
+                        "error: --format: cannot tell the format from {:?}; give --format json|obj|glb|stl",
+                        args.output
+                    );
+                    return ExitCode::from(EXIT_INVALID);
+                }
+            }
+        }
+    };
+    let patch = match common::load_patch(&args.patch) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    let mut opts = TessellateOptions::DEFAULT.with_max_triangles(args.max_triangles);
+    if let Some(t) = args.tolerance {
+        opts = opts.with_tolerance(t);
+    }
+    if let Some(l) = args.max_edge {
+        opts = opts.with_max_edge(l);
+    }
+    let start = Instant::now();
+    let mesh = match tessellate(&patch, &opts) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_INVALID);
+        }
+    };
+    let elapsed = start.elapsed();
+    let bytes = format.encode(&mesh);
+    let res = if args.output == "-" {
+        let mut out = std::io::stdout().lock();
+        out.write_all(&bytes).and_then(|_| out.flush())
+    } else {
+        std::fs::write(&args.output, &bytes)
+    };
+    if let Err(e) = res {
+        eprintln!("error: cannot write {}: {e}", args.output);
+        return ExitCode::from(EXIT_INVALID);
+    }
+    eprintln!(
+        "{} vertices, {} triangles, max deviation {:.3e} (tolerance {:.3e}), {:.2} ms",
+        mesh.vertex_count(),
+        mesh.triangle_count(),
+        mesh.max_deviation,
+        mesh.tolerance,
+        elapsed.as_secs_f64() * 1e3
+    );
+    ExitCode::SUCCESS
+}

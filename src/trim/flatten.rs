@@ -1,0 +1,208 @@
+//! Adaptive flattening of trim curves (and of isoparametric range sides) to polylines whose
+//! image on the surface stays within a 3D tolerance of the true trimmed edge `S(C(t))`.
+//!
+//! # Algorithm
+//! Each curve is first cut at its knots inside `[min, max]`, every knot span into `degree` equal
+//! pieces (one for a polyline span). A piece `[t0, t1]` is then bisected recursively until, at
+//! the parameters `t0 + s (t1 - t0)` for `s` in {1/2, 1/4, 3/4}:
+//! - the 3D point `S(C(t))` lies within `tol3d` of the 3D chord `S(C(t0)) S(C(t1))`
+//!   (the mesh boundary follows the true trimmed edge);
+//! - the mesh's own point on that chord, `lerp(S(C(t0)), S(C(t1)), s)`, lies within `tol3d` of
+//!   `S(lerp(C(t0), C(t1), s))` (the boundary triangle edge is itself within tolerance of the
+//!   surface, the measure the interior refinement uses);
+//! - `C(t)` lies within `tol_uv` of the uv chord (so the uv region converges too, even where the
+//!   surface collapses, e.g. at a pole);
+//! - the 3D chord is no longer than `max_edge`, when given.
+//!
+//! Bisection stops at a depth of [`MAX_DEPTH`] or when the point budget is spent, so it always
+//! terminates; the result is then coarser than asked, never wrong in topology.
+
+use glam::{DVec2, DVec3};
+
+use crate::model::{Surface, TrimCurve};
+
+/// Deepest bisection of one initial piece (2^-40 of a knot span is below f64 resolution for any
+/// practical parameter range).
+pub const MAX_DEPTH: u32 = 40;
+
+/// What a flattening must satisfy. See the module docs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FlattenCriteria {
+    /// 3D tolerance (model units).
+    pub tol3d: f64,
+    /// uv tolerance (parameter units).
+    pub tol_uv: f64,
+    /// Longest allowed 3D chord.
+    pub max_edge: f64,
+}
+
+/// Evaluates the surface at `uv` clamped to the active range (trim curves may leave it).
+pub(crate) fn surface_point(surface: &Surface, uv: DVec2) -> DVec3 {
+    let (ur, vr) = (surface.u_range(), surface.v_range());
+    surface.point_unchecked(uv.x.clamp(ur.min, ur.max), uv.y.clamp(vr.min, vr.max))
+}
+
+/// Distance from `p` to the segment `a b` (any dimension through closures would be overkill).
+pub(crate) fn dist_to_segment3(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let d = b - a;
+    let len2 = d.length_squared();
+    if len2 <= 0.0 {
+        return p.distance(a);
+    }
+    let s = ((p - a).dot(d) / len2).clamp(0.0, 1.0);
+    p.distance(a + d * s)
+}
+
+/// 2D version of [`dist_to_segment3`].
+pub(crate) fn dist_to_segment2(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let d = b - a;
+    let len2 = d.length_squared();
+    if len2 <= 0.0 {
+        return p.distance(a);
+    }
+    let s = ((p - a).dot(d) / len2).clamp(0.0, 1.0);
+    p.distance(a + d * s)
+}
+
+/// One flattened point: its uv, its 3D image and its curve parameter.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FlatPoint {
+    pub uv: DVec2,
+    pub p3: DVec3,
+    pub t: f64,
+}
+
+/// Whether the piece between `a` and `b` (with the curve evaluated by `eval`) must be split.
+fn needs_split(
+    surface: &Surface,
+    eval: &dyn Fn(f64) -> DVec2,
+    a: &FlatPoint,
+    b: &FlatPoint,
+    c: &FlattenCriteria,
+) -> bool {
+    if a.p3.distance(b.p3) > c.max_edge {
+        return true;
+    }
+    for s in [0.5, 0.25, 0.75] {
+        let t = a.t + (b.t - a.t) * s;
+        let uv = eval(t);
+        if dist_to_segment2(uv, a.uv, b.uv) > c.tol_uv {
+            return true;
+        }
+        let p = surface_point(surface, uv);
+        if dist_to_segment3(p, a.p3, b.p3) > c.tol3d {
+            return true;
+        }
+        let chord_uv = a.uv.lerp(b.uv, s);
+        let chord_p = a.p3.lerp(b.p3, s);
+        if surface_point(surface, chord_uv).distance(chord_p) > c.tol3d {
+            return true;
+        }
+    }
+    false
+}
+
+/// Flattens the parametric 2D curve `eval` over the initial breakpoints `breaks` (increasing),
+/// appending points to `out` (the first point included, the last one too). `budget` is the
+/// number of points still allowed; it is decremented.
+pub(crate) fn flatten_param(
+    surface: &Surface,
+    eval: &dyn Fn(f64) -> DVec2,
+    breaks: &[f64],
+    c: &FlattenCriteria,
+    budget: &mut usize,
+    out: &mut Vec<FlatPoint>,
+) {
+    let mk = |t: f64| {
+        let uv = eval(t);
+        FlatPoint { uv, p3: surface_point(surface, uv), t }
+    };
+    let Some(&t0) = breaks.first() else { return };
+    let mut prev = mk(t0);
+    out.push(prev);
+    // Explicit stack of (end point, depth) to the right of `prev`.
+    let mut stack: Vec<(FlatPoint, u32)> = Vec::new();
+    for &tb in breaks[1..].iter().rev() {
+        stack.push((mk(tb), 0));
+    }
+    while let Some((b, depth)) = stack.pop() {
+        if depth < MAX_DEPTH && *budget > 0 && needs_split(surface, eval, &prev, &b, c) {
+            let m = mk(0.5 * (prev.t + b.t));
+            *budget -= 1;
+            stack.push((b, depth + 1));
+            stack.push((m, depth + 1));
+        } else {
+            out.push(b);
+            prev = b;
+        }
+    }
+}
+
+/// The initial breakpoints of a trim curve: its knots inside `[min, max]`, each span cut into
+/// `degree` pieces.
+pub(crate) fn curve_breaks(curve: &TrimCurve) -> Vec<f64> {
+    let r = curve.range();
+    let kv = curve.knot_vector();
+    let pieces = kv.degree().max(1);
+    let mut knots: Vec<f64> = vec![r.min];
+    for &k in kv.knots() {
+        if k > r.min && k < r.max && k > *knots.last().unwrap_or(&r.min) {
+            knots.push(k);
+        }
+    }
+    knots.push(r.max);
+    let mut out = Vec::with_capacity(knots.len() * pieces);
+    for w in knots.windows(2) {
+        for i in 0..pieces {
+            out.push(w[0] + (w[1] - w[0]) * (i as f64 / pieces as f64));
+        }
+    }
+    out.push(r.max);
+    out
+}
+
+/// Flattens one trim curve over `[min, max]`.
+pub(crate) fn flatten_curve(
+    surface: &Surface,
+    curve: &TrimCurve,
+    c: &FlattenCriteria,
+    budget: &mut usize,
+) -> Vec<FlatPoint> {
+    let breaks = curve_breaks(curve);
+    let eval = |t: f64| curve.point(t);
+    let mut out = Vec::new();
+    flatten_param(surface, &eval, &breaks, c, budget, &mut out);
+    out
+}
+
+/// Flattens the straight uv segment `a -> b` (a side of the active range), returning its points
+/// including both ends; `t` runs over `[0, 1]`.
+pub(crate) fn flatten_segment(
+    surface: &Surface,
+    a: DVec2,
+    b: DVec2,
+    c: &FlattenCriteria,
+    budget: &mut usize,
+) -> Vec<FlatPoint> {
+    let eval = |t: f64| if t >= 1.0 { b } else { a.lerp(b, t) };
+    // Cut at the knots crossed, so creases along the side get a vertex.
+    let mut breaks = vec![0.0];
+    let d = b - a;
+    let (axis, kv) = if d.x.abs() >= d.y.abs() { (0, surface.u_knots()) } else { (1, surface.v_knots()) };
+    let (s0, s1) = if axis == 0 { (a.x, b.x) } else { (a.y, b.y) };
+    if s1 != s0 {
+        let mut ts: Vec<f64> = kv
+            .knots()
+            .iter()
+            .map(|&k| (k - s0) / (s1 - s0))
+            .filter(|&t| t > 1e-12 && t < 1.0 - 1e-12)
+            .collect();
+        ts.sort_by(f64::total_cmp);
+        ts.dedup();
+        breaks.extend(ts);
+    }
+    breaks.push(1.0);
+    let mut out = Vec::new();
+    flatten_param(surface, &eval, &breaks, c, budget, &mut out);
+    out
+}

@@ -1,0 +1,136 @@
+use glam::DVec2;
+
+use super::*;
+use crate::Patch;
+
+/// A flat unit-square bilinear patch with the given loops (each a closed polygon, one
+/// degree-1 curve per loop).
+pub(crate) fn square_patch(loops: &[(&[(f64, f64)], u8)]) -> Patch {
+    let mut n = Vec::new();
+    let mut order = Vec::new();
+    let mut knot = Vec::new();
+    let mut min = Vec::new();
+    let mut max = Vec::new();
+    let (mut u, mut v, mut w) = (Vec::new(), Vec::new(), Vec::new());
+    let mut sense = Vec::new();
+    for (pts, s) in loops {
+        let m = pts.len() + 1;
+        n.push(m);
+        order.push(2);
+        knot.push(0.0);
+        for k in 0..m {
+            knot.push(k as f64);
+        }
+        knot.push((m - 1) as f64);
+        min.push(0.0);
+        max.push((m - 1) as f64);
+        for k in 0..m {
+            let p = pts[k % pts.len()];
+            u.push(p.0);
+            v.push(p.1);
+            w.push(1.0);
+        }
+        sense.push(*s);
+    }
+    let j = serde_json::json!({
+        "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+        "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+        "P": [0,0,0, 1,0,0, 0,1,0, 1,1,0],
+        "trimcurves.nloops": loops.len(),
+        "trimcurves.ncurves": vec![1; loops.len()],
+        "trimcurves.n": n, "trimcurves.order": order, "trimcurves.knot": knot,
+        "trimcurves.min": min, "trimcurves.max": max,
+        "trimcurves.u": u, "trimcurves.v": v, "trimcurves.w": w,
+        "trimcurves.sense": sense,
+    });
+    Patch::from_value(&j).expect("valid test patch")
+}
+
+fn sq(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
+    vec![(c.0 - r, c.1 - r), (c.0 + r, c.1 - r), (c.0 + r, c.1 + r), (c.0 - r, c.1 + r)]
+}
+
+fn p(x: f64, y: f64) -> DVec2 {
+    DVec2::new(x, y)
+}
+
+#[test]
+fn hole_island_and_depths() {
+    let outer = sq((0.5, 0.5), 0.45);
+    let hole = sq((0.5, 0.5), 0.3);
+    let island = sq((0.5, 0.5), 0.1);
+    let patch = square_patch(&[(&outer, 0), (&hole, 1), (&island, 0)]);
+    let r = TrimRegion::new(&patch, 1e-3);
+    assert_eq!(r.loops().iter().map(|l| l.depth).collect::<Vec<_>>(), vec![0, 1, 2]);
+    assert!(!r.contains(p(0.02, 0.02))); // outside the outer sense-0 loop
+    assert!(r.contains(p(0.1, 0.5))); // between outer and hole
+    assert!(!r.contains(p(0.25, 0.5))); // in the hole
+    assert!(r.contains(p(0.5, 0.5))); // on the island
+    assert!(!r.is_empty());
+}
+
+#[test]
+fn direction_does_not_matter() {
+    let mut a = sq((0.5, 0.5), 0.2);
+    let patch = square_patch(&[(&a, 1)]);
+    a.reverse();
+    let rev = square_patch(&[(&a, 1)]);
+    let (r1, r2) = (TrimRegion::new(&patch, 1e-3), TrimRegion::new(&rev, 1e-3));
+    for i in 0..50 {
+        for j in 0..50 {
+            let q = p(i as f64 / 49.0, j as f64 / 49.0 + 1e-9);
+            assert_eq!(r1.contains(q), r2.contains(q));
+        }
+    }
+    assert!(!r1.contains(p(0.5, 0.5)) && r1.contains(p(0.1, 0.1)));
+}
+
+#[test]
+fn crossing_holes_same_depth_removal_wins() {
+    let a = sq((0.4, 0.5), 0.2);
+    let b = sq((0.6, 0.5), 0.2);
+    let patch = square_patch(&[(&a, 1), (&b, 0)]);
+    let r = TrimRegion::new(&patch, 1e-3);
+    assert_eq!(r.loops()[0].depth, 0);
+    assert_eq!(r.loops()[1].depth, 0);
+    assert!(!r.contains(p(0.5, 0.5))); // in both: removal wins
+    assert!(r.contains(p(0.75, 0.5))); // only in the sense-0 loop
+    assert!(!r.contains(p(0.25, 0.5))); // only in the hole
+    assert!(!r.contains(p(0.05, 0.05))); // in none, but a depth-0 loop has sense 0
+}
+
+#[test]
+fn lone_keep_loop_outside_range_leaves_nothing() {
+    let out = sq((3.0, 3.0), 0.5);
+    let patch_err = Patch::from_value(&serde_json::json!({"nu": 2})); // sanity: invalid input errors
+    assert!(patch_err.is_err());
+    let r = TrimRegion::new(&square_patch(&[(&out, 0)]), 1e-3);
+    assert!(r.is_empty());
+    assert!(r.loop_outside_range(0));
+    let hole_out = TrimRegion::new(&square_patch(&[(&out, 1)]), 1e-3);
+    assert!(!hole_out.is_empty());
+}
+
+#[test]
+fn self_crossing_loop_is_a_validation_error() {
+    let bowtie = [(0.2, 0.2), (0.8, 0.8), (0.8, 0.2), (0.2, 0.8)];
+    let j = {
+        let mut knot = vec![0.0];
+        knot.extend((0..5).map(|k| k as f64));
+        knot.push(4.0);
+        serde_json::json!({
+            "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+            "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+            "P": [0,0,0, 1,0,0, 0,1,0, 1,1,0],
+            "trimcurves.nloops": 1, "trimcurves.ncurves": [1], "trimcurves.n": [5],
+            "trimcurves.order": [2], "trimcurves.knot": knot, "trimcurves.min": [0], "trimcurves.max": [4],
+            "trimcurves.u": bowtie.iter().chain(&bowtie[..1]).map(|p| p.0).collect::<Vec<_>>(),
+            "trimcurves.v": bowtie.iter().chain(&bowtie[..1]).map(|p| p.1).collect::<Vec<_>>(),
+            "trimcurves.w": [1, 1, 1, 1, 1], "trimcurves.sense": [0],
+        })
+    };
+    let err = Patch::from_value(&j).unwrap_err();
+    let crate::Error::Invalid(report) = err else { panic!("expected a validation error") };
+    assert!(report.errors.iter().any(|e| e.attribute == "trimcurves"
+        && matches!(e.kind, crate::ValidationErrorKind::SelfIntersection { lp: 0, at } if (at.0 - 0.5).abs() < 1e-9 && (at.1 - 0.5).abs() < 1e-9)));
+}
