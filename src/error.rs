@@ -38,14 +38,27 @@ pub enum ParseError {
 impl fmt::Display for ParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ParseError::Json { line, column, message } => {
-                write!(f, "not valid JSON (line {line}, column {column}): {message}")
+            ParseError::Json {
+                line,
+                column,
+                message,
+            } => {
+                write!(
+                    f,
+                    "not valid JSON (line {line}, column {column}): {message}"
+                )
             }
             ParseError::NotAnObject { found } => {
-                write!(f, "the top level must be a JSON object of attributes, found {found}")
+                write!(
+                    f,
+                    "the top level must be a JSON object of attributes, found {found}"
+                )
             }
             ParseError::TooLarge { bytes, limit } => {
-                write!(f, "input is {bytes} bytes, more than the limit of {limit} bytes")
+                write!(
+                    f,
+                    "input is {bytes} bytes, more than the limit of {limit} bytes"
+                )
             }
         }
     }
@@ -64,6 +77,8 @@ pub enum ValidationErrorKind {
     },
     /// A required attribute is absent.
     Missing,
+    /// The same attribute is given twice in the JSON text.
+    Duplicate,
     /// The value has the wrong JSON type or shape (`expected` says what was wanted).
     WrongType {
         /// What was expected, e.g. "an integer", "an array of numbers".
@@ -73,6 +88,18 @@ pub enum ValidationErrorKind {
     },
     /// A number is NaN or infinite.
     NotFinite,
+    /// A number literal too large for a 64-bit float (e.g. `1e999`).
+    NumberOverflow {
+        /// The literal as written.
+        literal: String,
+    },
+    /// A finite number beyond [`crate::limits::MAX_ABS_VALUE`] in magnitude.
+    NumberTooLarge {
+        /// The value.
+        value: f64,
+        /// The largest allowed magnitude.
+        limit: f64,
+    },
     /// A count or order is not an integer-valued number.
     NotAnInteger {
         /// The value given.
@@ -124,6 +151,13 @@ pub enum ValidationErrorKind {
     NonPositiveWeight {
         /// The weight.
         value: f64,
+    },
+    /// A weight is positive but below [`crate::limits::MIN_WEIGHT`].
+    WeightTooSmall {
+        /// The weight.
+        value: f64,
+        /// The smallest allowed weight.
+        min: f64,
     },
     /// Some but not all `trimcurves.*` attributes are present.
     TrimIncomplete {
@@ -183,8 +217,16 @@ pub struct ValidationError {
 
 impl ValidationError {
     /// A new error.
-    pub fn new(attribute: impl Into<String>, index: Option<usize>, kind: ValidationErrorKind) -> Self {
-        ValidationError { attribute: attribute.into(), index, kind }
+    pub fn new(
+        attribute: impl Into<String>,
+        index: Option<usize>,
+        kind: ValidationErrorKind,
+    ) -> Self {
+        ValidationError {
+            attribute: attribute.into(),
+            index,
+            kind,
+        }
     }
 
     /// The message without the `attribute[index]: ` prefix.
@@ -197,29 +239,51 @@ impl ValidationError {
             }
             K::UnknownAttribute { suggestion: None } => "unknown attribute".to_string(),
             K::Missing => "required attribute is missing".to_string(),
+            K::Duplicate => "given more than once: give each attribute once".to_string(),
             K::WrongType { expected, found } => format!("expected {expected}, got {found}"),
             K::NotFinite => "value must be a finite number".to_string(),
-            K::NotAnInteger { value } => format!("expected an integer, got {value}"),
-            K::TooSmall { value, min } => format!("must be at least {min}, got {value}"),
+            K::NumberOverflow { literal } => {
+                format!("{literal} is too large to be a number (it overflows to infinity)")
+            }
+            K::NumberTooLarge { value, limit } => format!(
+                "{} is beyond the limit of +-{} for any value",
+                fmt_num(*value),
+                fmt_num(*limit)
+            ),
+            K::NotAnInteger { value } => format!("expected an integer, got {}", fmt_num(*value)),
+            K::TooSmall { value, min } => format!("must be at least {min}, got {}", fmt_num(*value)),
             K::WrongLength { expected, actual, rule } => {
                 format!("expected {expected} values ({rule}), got {actual}")
             }
-            K::KnotsDecreasing { value, previous } => {
-                format!("knots must be non-decreasing ({value} after {previous})")
-            }
+            K::KnotsDecreasing { value, previous } => format!(
+                "knots must be non-decreasing ({} after {})",
+                fmt_num(*value),
+                fmt_num(*previous)
+            ),
             K::KnotMultiplicity { value, multiplicity, order } => format!(
-                "knot {value} has multiplicity {multiplicity}, more than the order {order}"
+                "knot {} is repeated {multiplicity} times, more than the order {order} allows",
+                fmt_num(*value)
             ),
             K::BadRange { detail } => detail.clone(),
             K::ControlPoints { detail } => detail.clone(),
-            K::NonPositiveWeight { value } => format!("weights must be > 0, got {value}"),
+            K::NonPositiveWeight { value } => {
+                format!("weights must be > 0, got {}", fmt_num(*value))
+            }
+            K::WeightTooSmall { value, min } => format!(
+                "weight {} is below the smallest allowed weight {}",
+                fmt_num(*value),
+                fmt_num(*min)
+            ),
             K::TrimIncomplete { missing } => format!(
-                "trimcurves.* attributes are all-or-nothing; missing: {}",
+                "trimcurves.* attributes are all-or-nothing: give all 11 or none; missing: {}",
                 missing.join(", ")
             ),
-            K::BadSense { value } => format!("sense must be 0 or 1, got {value}"),
+            K::BadSense { value } => format!(
+                "sense must be 0 (keep inside) or 1 (keep outside), got {}",
+                fmt_num(*value)
+            ),
             K::LoopGap { lp, curve, next, end, start, gap, tolerance } => format!(
-                "loop {lp}, curve {curve} ends at ({}, {}) but curve {next} starts at ({}, {}) (gap {}, allowed {})",
+                "loop {lp}, curve {curve} ends at ({}, {}) but curve {next} starts at ({}, {}) (gap {}, more than the allowed {}); move those end points together",
                 fmt_num(end.0),
                 fmt_num(end.1),
                 fmt_num(start.0),
@@ -233,23 +297,49 @@ impl ValidationError {
                 fmt_num(at.1)
             ),
             K::LimitExceeded { what, value, limit } => {
-                format!("too many {what}: {value}, the limit is {limit}")
+                format!("{what} is {value}, more than the limit of {limit}")
             }
         }
     }
 }
 
-/// Formats a number compactly for messages (up to 6 significant digits).
+/// Formats a number for messages: its shortest round-trip form when that is short, otherwise 9
+/// significant digits (so `0.30000000000000004` reads `0.3` but `0.3333334` stays distinct from
+/// `0.3333335`).
 pub(crate) fn fmt_num(x: f64) -> String {
     if x == 0.0 {
         return "0".to_string();
     }
-    let s = format!("{:.6}", x);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "0" || s == "-0" || x.abs() >= 1e9 {
-        format!("{x:e}")
-    } else {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let s = format!("{x}");
+    if s.len() <= 12 {
+        return s;
+    }
+    let a = x.abs();
+    if (1e-4..1e9).contains(&a) {
+        let decimals = (8 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
         s.to_string()
+    } else {
+        let s = format!("{x:.8e}");
+        match s.split_once('e') {
+            Some((m, e)) => {
+                let m = if m.contains('.') {
+                    m.trim_end_matches('0').trim_end_matches('.')
+                } else {
+                    m
+                };
+                format!("{m}e{e}")
+            }
+            None => s,
+        }
     }
 }
 
@@ -298,14 +388,18 @@ pub struct Warning {
 impl Warning {
     /// A new warning.
     pub fn new(attribute: impl Into<String>, index: Option<usize>, kind: WarningKind) -> Self {
-        Warning { attribute: attribute.into(), index, kind }
+        Warning {
+            attribute: attribute.into(),
+            index,
+            kind,
+        }
     }
     /// The message without the `attribute[index]: ` prefix.
     #[must_use]
     pub fn message(&self) -> String {
         match &self.kind {
             WarningKind::ReducedOrder { declared, effective } => format!(
-                "fewer control points than the order {declared}: evaluated with order {effective}"
+                "fewer control points ({effective}) than the order ({declared}): evaluated with order {effective}, using the first {effective} and the last {effective} knots"
             ),
             WarningKind::EmptyKeptRegion => {
                 "the trim loops keep nothing of the active range: the mesh is empty".to_string()
@@ -375,7 +469,12 @@ pub enum EvalError {
 impl fmt::Display for EvalError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            EvalError::OutOfRange { parameter, value, min, max } => write!(
+            EvalError::OutOfRange {
+                parameter,
+                value,
+                min,
+                max,
+            } => write!(
                 f,
                 "{parameter} = {value} is outside the active range [{min}, {max}]"
             ),

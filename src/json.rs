@@ -1,13 +1,22 @@
 //! The attribute form as JSON (DECISIONS D1): JSON text or an already-parsed
 //! [`serde_json::Value`] to a [`RawPatch`], and back.
 //!
-//! Reading collects type errors (a string where a count belongs, a nested array, an unknown key)
-//! as [`ValidationError`]s naming the attribute; only text that is not JSON, or whose top level is
-//! not an object, is a [`ParseError`].
+//! Reading collects type and shape errors (a string where a count belongs, a nested array, an
+//! unknown or repeated key, a number too large for a 64-bit float) as [`ValidationError`]s naming
+//! the attribute; only text that is not JSON, or whose top level is not an object, is a
+//! [`ParseError`].
+//!
+//! Text is read by a streaming serde visitor straight into flat `Vec<f64>`s (no intermediate
+//! `serde_json::Value` tree, which costs 32+ bytes per number), and the array limits of
+//! [`crate::limits`] are enforced while reading, before anything large is stored.
 
+use std::cell::Cell;
+use std::fmt;
+
+use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Number, Value};
 
-use crate::error::{ParseError, ValidationError, ValidationErrorKind};
+use crate::error::{ParseError, ValidationError, ValidationErrorKind as K};
 use crate::limits;
 use crate::model::{RawPatch, RawTrim};
 
@@ -39,27 +48,101 @@ pub const ATTRIBUTE_NAMES: [&str; 23] = [
 ];
 
 /// Whether an attribute holds a single number (as opposed to a flat array).
-fn is_scalar(name: &str) -> bool {
+#[must_use]
+pub fn is_scalar_attribute(name: &str) -> bool {
     matches!(
         name,
         "nu" | "nv" | "uorder" | "vorder" | "umin" | "umax" | "vmin" | "vmax" | "trimcurves.nloops"
     )
 }
 
+/// Marks a number literal that overflows `f64` (e.g. `1e999`): [`raw_from_json_str`] rewrites
+/// such literals into strings with this prefix so that the parser accepts them and the error can
+/// name the attribute.
+const OVERFLOW_MARK: &str = "\u{1}nurbs-patch-overflow:";
+/// [`OVERFLOW_MARK`] as it is written inside a JSON string.
+const OVERFLOW_MARK_JSON: &str = "\\u0001nurbs-patch-overflow:";
+
 /// Parses JSON text into a raw patch plus the type errors found on the way.
+///
+/// A leading UTF-8 byte-order mark is ignored. A number literal too large for a 64-bit float
+/// (`1e999`) is not a parse error but a validation error naming its attribute.
 ///
 /// # Errors
 /// [`ParseError`] if the text is too large, not JSON, or not a JSON object.
 pub fn raw_from_json_str(text: &str) -> Result<(RawPatch, Vec<ValidationError>), ParseError> {
     if text.len() > limits::MAX_INPUT_BYTES {
-        return Err(ParseError::TooLarge { bytes: text.len(), limit: limits::MAX_INPUT_BYTES });
+        return Err(ParseError::TooLarge {
+            bytes: text.len(),
+            limit: limits::MAX_INPUT_BYTES,
+        });
     }
-    let value: Value = serde_json::from_str(text).map_err(|e| ParseError::Json {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match parse_text(text) {
+        Err(e) if e.to_string().starts_with("number out of range") => {
+            // Rare: rewrite overflowing literals and parse again. Positions in a second error
+            // would be shifted, so report the first parse's error if the second one fails too.
+            let fixed = mark_overflows(text);
+            parse_text(&fixed).map_err(|_| json_error(&e))?
+        }
+        r => r.map_err(|e| json_error(&e))?,
+    }
+    .map_err(|found| ParseError::NotAnObject { found })
+}
+
+fn parse_text(text: &str) -> Result<DocResult, serde_json::Error> {
+    let budget = Cell::new(limits::MAX_TOTAL_VALUES);
+    let mut de = serde_json::Deserializer::from_str(text);
+    let doc = DocSeed { budget: &budget }.deserialize(&mut de)?;
+    de.end()?;
+    Ok(doc)
+}
+
+fn json_error(e: &serde_json::Error) -> ParseError {
+    ParseError::Json {
         line: e.line(),
         column: e.column(),
         message: e.to_string(),
-    })?;
-    raw_from_value(&value)
+    }
+}
+
+/// Rewrites every number literal outside strings whose value overflows `f64` into a marked string.
+fn mark_overflows(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len() + 64);
+    let (mut i, mut copied, mut in_str) = (0usize, 0usize, false);
+    while i < b.len() {
+        let c = b[i];
+        if in_str {
+            match c {
+                b'\\' => i += 1,
+                b'"' => in_str = false,
+                _ => {}
+            }
+            i += 1;
+        } else if c == b'"' {
+            in_str = true;
+            i += 1;
+        } else if c == b'-' || c.is_ascii_digit() {
+            let start = i;
+            while i < b.len() && matches!(b[i], b'0'..=b'9' | b'.' | b'e' | b'E' | b'+' | b'-') {
+                i += 1;
+            }
+            let lit = &text[start..i];
+            if lit.parse::<f64>().is_ok_and(f64::is_infinite) {
+                out.push_str(&text[copied..start]);
+                out.push('"');
+                out.push_str(OVERFLOW_MARK_JSON);
+                out.push_str(lit);
+                out.push('"');
+                copied = i;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out.push_str(&text[copied..]);
+    out
 }
 
 /// Converts an already-parsed JSON value into a raw patch plus the type errors found on the way.
@@ -67,116 +150,371 @@ pub fn raw_from_json_str(text: &str) -> Result<(RawPatch, Vec<ValidationError>),
 /// # Errors
 /// [`ParseError::NotAnObject`] if the value is not an object.
 pub fn raw_from_value(value: &Value) -> Result<(RawPatch, Vec<ValidationError>), ParseError> {
-    let map = match value {
-        Value::Object(m) => m,
-        other => return Err(ParseError::NotAnObject { found: type_name(other) }),
+    let budget = Cell::new(limits::MAX_TOTAL_VALUES);
+    match (DocSeed { budget: &budget }).deserialize(value) {
+        Ok(Ok(doc)) => Ok(doc),
+        Ok(Err(found)) => Err(ParseError::NotAnObject { found }),
+        // A `Value` always deserializes; keep a sensible error rather than panic.
+        Err(e) => Err(ParseError::Json {
+            line: 0,
+            column: 0,
+            message: e.to_string(),
+        }),
+    }
+}
+
+/// The top level: the raw patch and its reading errors, or what was found instead of an object.
+type DocResult = Result<(RawPatch, Vec<ValidationError>), &'static str>;
+
+struct DocSeed<'a> {
+    budget: &'a Cell<usize>,
+}
+
+impl<'de> DeserializeSeed<'de> for DocSeed<'_> {
+    type Value = DocResult;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<DocResult, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+macro_rules! not_an_object {
+    ($($method:ident: $t:ty => $found:expr),* $(,)?) => {
+        $(fn $method<E: de::Error>(self, _v: $t) -> Result<DocResult, E> { Ok(Err($found)) })*
     };
-    let mut raw = RawPatch::default();
-    let mut errors = Vec::new();
-    for (key, val) in map {
-        let Some(name) = ATTRIBUTE_NAMES.iter().copied().find(|n| *n == key) else {
-            errors.push(ValidationError::new(
-                key.clone(),
-                None,
-                ValidationErrorKind::UnknownAttribute { suggestion: suggest(key) },
-            ));
-            continue;
+}
+
+impl<'de> Visitor<'de> for DocSeed<'_> {
+    type Value = DocResult;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON object of nurbs attributes")
+    }
+    not_an_object! {
+        visit_bool: bool => "a boolean",
+        visit_i64: i64 => "a number",
+        visit_u64: u64 => "a number",
+        visit_f64: f64 => "a number",
+        visit_str: &str => "a string",
+    }
+    fn visit_unit<E: de::Error>(self) -> Result<DocResult, E> {
+        Ok(Err("null"))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<DocResult, A::Error> {
+        while seq.next_element::<IgnoredAny>()?.is_some() {}
+        Ok(Err("an array"))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<DocResult, A::Error> {
+        let mut raw = RawPatch::default();
+        let mut errors = Vec::new();
+        let mut seen = [false; ATTRIBUTE_NAMES.len()];
+        while let Some(key) = map.next_key::<String>()? {
+            let Some(slot) = ATTRIBUTE_NAMES.iter().position(|n| *n == key) else {
+                map.next_value::<IgnoredAny>()?;
+                let suggestion = suggest(&key);
+                errors.push(ValidationError::new(
+                    key,
+                    None,
+                    K::UnknownAttribute { suggestion },
+                ));
+                continue;
+            };
+            let name = ATTRIBUTE_NAMES[slot];
+            let field = map.next_value_seed(FieldSeed {
+                budget: self.budget,
+            })?;
+            if std::mem::replace(&mut seen[slot], true) {
+                // Reported, and (as in JavaScript's JSON.parse) the last value is the one used.
+                errors.push(ValidationError::new(name, None, K::Duplicate));
+            }
+            store(&mut raw, name, field, &mut errors);
+        }
+        Ok(Ok((raw, errors)))
+    }
+}
+
+/// The JSON type of a value that is not a number, for messages.
+#[derive(Clone, Debug, PartialEq)]
+enum Other {
+    Null,
+    Bool,
+    Str(String),
+    Array,
+    Object,
+    /// A number literal too large for `f64`.
+    Overflow(String),
+}
+
+impl Other {
+    fn from_str(s: &str) -> Other {
+        match s.strip_prefix(OVERFLOW_MARK) {
+            Some(lit) => Other::Overflow(lit.to_string()),
+            None => Other::Str(s.chars().take(24).collect()),
+        }
+    }
+    fn phrase(&self) -> String {
+        match self {
+            Other::Null => "null".into(),
+            Other::Bool => "a boolean".into(),
+            Other::Str(s) => format!("the string {s:?}"),
+            Other::Array => "an array".into(),
+            Other::Object => "an object".into(),
+            Other::Overflow(lit) => lit.clone(),
+        }
+    }
+}
+
+/// One attribute value as read.
+enum Field {
+    Number(f64),
+    Array {
+        /// The numbers (bad entries hold NaN; nothing is stored past the limits).
+        values: Vec<f64>,
+        /// The array length as given.
+        len: usize,
+        /// The first few entries that are not numbers.
+        bad: Vec<(usize, Other)>,
+        /// How many entries are not numbers.
+        nbad: usize,
+        /// Whether a limit stopped storing.
+        over_limit: bool,
+    },
+    Other(Other),
+}
+
+/// How many non-number entries of one array are reported (the rest are counted).
+const MAX_REPORTED_ENTRIES: usize = 8;
+
+struct FieldSeed<'a> {
+    budget: &'a Cell<usize>,
+}
+
+impl<'de> DeserializeSeed<'de> for FieldSeed<'_> {
+    type Value = Field;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Field, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for FieldSeed<'_> {
+    type Value = Field;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number or a flat array of numbers")
+    }
+    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Field, E> {
+        Ok(Field::Other(Other::Bool))
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Field, E> {
+        Ok(Field::Number(v as f64))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Field, E> {
+        Ok(Field::Number(v as f64))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Field, E> {
+        Ok(Field::Number(v))
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Field, E> {
+        Ok(Field::Other(Other::from_str(v)))
+    }
+    fn visit_unit<E: de::Error>(self) -> Result<Field, E> {
+        Ok(Field::Other(Other::Null))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Field, A::Error> {
+        while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
+        Ok(Field::Other(Other::Object))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Field, A::Error> {
+        let cap = seq
+            .size_hint()
+            .unwrap_or(0)
+            .min(limits::MAX_ARRAY_LEN)
+            .min(self.budget.get());
+        let mut values = Vec::with_capacity(cap);
+        let (mut len, mut nbad, mut bad, mut over_limit) = (0usize, 0usize, Vec::new(), false);
+        while let Some(e) = seq.next_element::<Elem>()? {
+            if len >= limits::MAX_ARRAY_LEN || self.budget.get() == 0 {
+                over_limit = true;
+            }
+            if !over_limit {
+                self.budget.set(self.budget.get() - 1);
+                values.push(match e {
+                    Elem::Number(x) => x,
+                    Elem::Other(o) => {
+                        if bad.len() < MAX_REPORTED_ENTRIES {
+                            bad.push((len, o));
+                        }
+                        nbad += 1;
+                        f64::NAN
+                    }
+                });
+            }
+            len = len.saturating_add(1);
+        }
+        Ok(Field::Array {
+            values,
+            len,
+            bad,
+            nbad,
+            over_limit,
+        })
+    }
+}
+
+/// One array entry.
+enum Elem {
+    Number(f64),
+    Other(Other),
+}
+
+impl<'de> de::Deserialize<'de> for Elem {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Elem, D::Error> {
+        d.deserialize_any(ElemVisitor)
+    }
+}
+
+struct ElemVisitor;
+
+impl<'de> Visitor<'de> for ElemVisitor {
+    type Value = Elem;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a number")
+    }
+    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Elem, E> {
+        Ok(Elem::Other(Other::Bool))
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Elem, E> {
+        Ok(Elem::Number(v as f64))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Elem, E> {
+        Ok(Elem::Number(v as f64))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Elem, E> {
+        Ok(Elem::Number(v))
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Elem, E> {
+        Ok(Elem::Other(Other::from_str(v)))
+    }
+    fn visit_unit<E: de::Error>(self) -> Result<Elem, E> {
+        Ok(Elem::Other(Other::Null))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Elem, A::Error> {
+        while seq.next_element::<IgnoredAny>()?.is_some() {}
+        Ok(Elem::Other(Other::Array))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Elem, A::Error> {
+        while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
+        Ok(Elem::Other(Other::Object))
+    }
+}
+
+/// Stores a read value into its slot of `raw`, recording what is wrong with it.
+///
+/// A value with a type error leaves its slot `None`; validation then knows from the recorded error
+/// that the attribute was present (it reports neither "missing" nor anything that depends on it).
+fn store(raw: &mut RawPatch, name: &'static str, field: Field, errors: &mut Vec<ValidationError>) {
+    let wrong = |expected: &'static str, found: String| K::WrongType { expected, found };
+    if is_scalar_attribute(name) {
+        let expected = if matches!(name, "umin" | "umax" | "vmin" | "vmax") {
+            "a number"
+        } else {
+            "an integer"
         };
-        if is_scalar(name) {
-            if let Some(x) = scalar(name, val, &mut errors) {
-                *scalar_slot(&mut raw, name) = Some(x);
+        match field {
+            Field::Number(x) => *scalar_slot(raw, name) = Some(x),
+            Field::Other(Other::Overflow(literal)) => {
+                errors.push(ValidationError::new(
+                    name,
+                    None,
+                    K::NumberOverflow { literal },
+                ));
             }
-        } else if let Some(xs) = array(name, val, &mut errors) {
-            *array_slot(&mut raw, name) = Some(xs);
-        }
-    }
-    Ok((raw, errors))
-}
-
-fn scalar(name: &str, val: &Value, errors: &mut Vec<ValidationError>) -> Option<f64> {
-    match val {
-        Value::Number(n) => match n.as_f64() {
-            Some(x) => Some(x),
-            None => {
-                errors.push(ValidationError::new(name, None, ValidationErrorKind::NotFinite));
-                None
-            }
-        },
-        Value::Array(a) if a.len() == 1 && a[0].is_number() => {
-            errors.push(ValidationError::new(
+            Field::Other(o) => errors.push(ValidationError::new(
                 name,
                 None,
-                ValidationErrorKind::WrongType {
-                    expected: "a single number",
-                    found: "an array of one number".to_string(),
-                },
-            ));
-            None
-        }
-        other => {
-            errors.push(ValidationError::new(
-                name,
-                None,
-                ValidationErrorKind::WrongType {
-                    expected: "a number",
-                    found: type_phrase(other),
-                },
-            ));
-            None
-        }
-    }
-}
-
-fn array(name: &str, val: &Value, errors: &mut Vec<ValidationError>) -> Option<Vec<f64>> {
-    let Value::Array(items) = val else {
-        errors.push(ValidationError::new(
-            name,
-            None,
-            ValidationErrorKind::WrongType {
-                expected: "a flat array of numbers",
-                found: type_phrase(val),
-            },
-        ));
-        return None;
-    };
-    if items.len() > limits::MAX_ARRAY_LEN {
-        errors.push(ValidationError::new(
-            name,
-            None,
-            ValidationErrorKind::LimitExceeded {
-                what: "array values",
-                value: items.len() as u128,
-                limit: limits::MAX_ARRAY_LEN as u128,
-            },
-        ));
-        return None;
-    }
-    let mut out = Vec::with_capacity(items.len());
-    let mut bad = 0usize;
-    for (i, item) in items.iter().enumerate() {
-        match item {
-            Value::Number(n) if n.as_f64().is_some() => out.push(n.as_f64().unwrap_or(0.0)),
-            other => {
-                // Report the first few bad entries; a million strings need not be a million lines.
-                if bad < 8 {
-                    let kind = if matches!(other, Value::Array(_)) {
-                        ValidationErrorKind::WrongType {
-                            expected: "a number (arrays are flat: no nested arrays)",
-                            found: type_phrase(other),
-                        }
-                    } else {
-                        ValidationErrorKind::WrongType {
-                            expected: "a number",
-                            found: type_phrase(other),
-                        }
-                    };
-                    errors.push(ValidationError::new(name, Some(i), kind));
-                }
-                bad += 1;
+                wrong(expected, o.phrase()),
+            )),
+            Field::Array { len, .. } => {
+                let found = if len == 1 {
+                    "an array of one value".to_string()
+                } else {
+                    format!("an array of {len} values")
+                };
+                let expected = if expected == "a number" {
+                    "a number (not an array)"
+                } else {
+                    "an integer (not an array)"
+                };
+                errors.push(ValidationError::new(name, None, wrong(expected, found)));
             }
         }
+        return;
     }
-    (bad == 0).then_some(out)
+    match field {
+        Field::Array {
+            values,
+            len,
+            bad,
+            nbad,
+            over_limit,
+        } => {
+            if over_limit {
+                let (what, limit) = if len > limits::MAX_ARRAY_LEN {
+                    ("values in one array", limits::MAX_ARRAY_LEN)
+                } else {
+                    ("values in all arrays together", limits::MAX_TOTAL_VALUES)
+                };
+                errors.push(ValidationError::new(
+                    name,
+                    None,
+                    K::LimitExceeded {
+                        what,
+                        value: len as u128,
+                        limit: limit as u128,
+                    },
+                ));
+                return;
+            }
+            for (i, o) in bad {
+                let kind = match o {
+                    Other::Overflow(literal) => K::NumberOverflow { literal },
+                    Other::Array => {
+                        wrong("a number (arrays are flat: no nested arrays)", o.phrase())
+                    }
+                    o => wrong("a number", o.phrase()),
+                };
+                errors.push(ValidationError::new(name, Some(i), kind));
+            }
+            if nbad > MAX_REPORTED_ENTRIES {
+                errors.push(ValidationError::new(
+                    name,
+                    None,
+                    wrong("numbers only", format!("{nbad} entries that are not numbers (the first {MAX_REPORTED_ENTRIES} are listed)")),
+                ));
+            }
+            if nbad == 0 {
+                *array_slot(raw, name) = Some(values);
+            }
+        }
+        Field::Number(x) => errors.push(ValidationError::new(
+            name,
+            None,
+            wrong(
+                "a flat array of numbers",
+                format!("the single number {}", crate::error::fmt_num(x)),
+            ),
+        )),
+        Field::Other(Other::Overflow(lit)) => errors.push(ValidationError::new(
+            name,
+            None,
+            wrong(
+                "a flat array of numbers",
+                format!("the single number {lit}"),
+            ),
+        )),
+        Field::Other(o) => errors.push(ValidationError::new(
+            name,
+            None,
+            wrong("a flat array of numbers", o.phrase()),
+        )),
+    }
 }
 
 fn scalar_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<f64> {
@@ -213,37 +551,22 @@ fn array_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<Vec<f64>>
     }
 }
 
-fn type_name(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "null",
-        Value::Bool(_) => "a boolean",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a string",
-        Value::Array(_) => "an array",
-        Value::Object(_) => "an object",
-    }
-}
-
-fn type_phrase(v: &Value) -> String {
-    match v {
-        Value::String(s) if s.len() <= 20 => format!("the string {s:?}"),
-        other => type_name(other).to_string(),
-    }
-}
-
 /// The nearest attribute name to `key`, if it is close enough to be a likely typo.
+///
+/// Comparison ignores case and accepts a missing `trimcurves.` prefix (`nloops`).
 #[must_use]
 pub fn suggest(key: &str) -> Option<&'static str> {
     let lower = key.to_ascii_lowercase();
     let mut best: Option<(usize, &'static str)> = None;
     for name in ATTRIBUTE_NAMES {
-        let d = levenshtein(&lower, &name.to_ascii_lowercase());
-        // Also accept a missing "trimcurves." prefix, e.g. `nloops`.
-        let d = d.min(
-            name.strip_prefix("trimcurves.")
-                .map(|s| levenshtein(&lower, s) + 1)
-                .unwrap_or(usize::MAX),
-        );
+        let mut d = levenshtein(&lower, &name.to_ascii_lowercase());
+        if let Some(short) = name.strip_prefix("trimcurves.") {
+            let key_short = lower
+                .strip_prefix("trimcurves")
+                .map(|s| s.trim_start_matches(['.', '_', ':', '/']))
+                .unwrap_or(&lower);
+            d = d.min(levenshtein(key_short, short) + usize::from(key_short == lower));
+        }
         if best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, name));
         }
@@ -254,13 +577,15 @@ pub fn suggest(key: &str) -> Option<&'static str> {
 }
 
 fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
+    // Keys can be arbitrarily long: compare at most 64 characters.
+    let a: Vec<char> = a.chars().take(64).collect();
+    let b: Vec<char> = b.chars().take(64).collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.chars().enumerate() {
+    for (i, ca) in a.iter().enumerate() {
         cur[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != *cb);
+            let cost = usize::from(ca != cb);
             cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
         }
         std::mem::swap(&mut prev, &mut cur);
@@ -268,6 +593,8 @@ fn levenshtein(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
+/// A number as JSON: integral values without `.0` (so counts read `4`), others in their shortest
+/// round-trip form; non-finite values (impossible in a validated patch) become `null`.
 fn num(x: f64) -> Value {
     if x.fract() == 0.0 && x.abs() < 9.0e15 {
         Value::Number(Number::from(x as i64))
@@ -277,49 +604,30 @@ fn num(x: f64) -> Value {
 }
 
 fn arr(xs: &[f64]) -> Value {
-    Value::Array(xs.iter().map(|&x| num_float(x)).collect())
+    Value::Array(xs.iter().map(|&x| num(x)).collect())
 }
 
-/// Floats keep their shortest round-trip form; integral floats are written without `.0`.
-fn num_float(x: f64) -> Value {
-    num(x)
-}
-
-/// The attribute form of a raw patch as a JSON object, keys in canonical order.
+/// The attribute form of a raw patch as a JSON object, keys in canonical order
+/// ([`ATTRIBUTE_NAMES`]); absent attributes are left out.
 #[must_use]
 pub fn raw_to_value(raw: &RawPatch) -> Value {
-    let mut m = Map::new();
+    let t = &raw.trim;
     let scalars = [
         ("nu", raw.nu),
         ("nv", raw.nv),
         ("uorder", raw.uorder),
         ("vorder", raw.vorder),
+        ("umin", raw.umin),
+        ("umax", raw.umax),
+        ("vmin", raw.vmin),
+        ("vmax", raw.vmax),
+        ("trimcurves.nloops", t.nloops),
     ];
-    for (k, v) in scalars {
-        if let Some(x) = v {
-            m.insert(k.into(), num(x));
-        }
-    }
-    for (k, v) in [("uknot", &raw.uknot), ("vknot", &raw.vknot)] {
-        if let Some(xs) = v {
-            m.insert(k.into(), arr(xs));
-        }
-    }
-    for (k, v) in [("umin", raw.umin), ("umax", raw.umax), ("vmin", raw.vmin), ("vmax", raw.vmax)] {
-        if let Some(x) = v {
-            m.insert(k.into(), num(x));
-        }
-    }
-    for (k, v) in [("P", &raw.p), ("Pw", &raw.pw)] {
-        if let Some(xs) = v {
-            m.insert(k.into(), arr(xs));
-        }
-    }
-    let t = &raw.trim;
-    if let Some(x) = t.nloops {
-        m.insert("trimcurves.nloops".into(), num(x));
-    }
     let arrays = [
+        ("uknot", &raw.uknot),
+        ("vknot", &raw.vknot),
+        ("P", &raw.p),
+        ("Pw", &raw.pw),
         ("trimcurves.ncurves", &t.ncurves),
         ("trimcurves.n", &t.n),
         ("trimcurves.order", &t.order),
@@ -331,16 +639,103 @@ pub fn raw_to_value(raw: &RawPatch) -> Value {
         ("trimcurves.w", &t.w),
         ("trimcurves.sense", &t.sense),
     ];
-    for (k, v) in arrays {
-        if let Some(xs) = v {
-            m.insert(k.into(), arr(xs));
+    let mut m = Map::new();
+    for name in ATTRIBUTE_NAMES {
+        if let Some((_, Some(x))) = scalars.iter().find(|(k, _)| *k == name) {
+            m.insert(name.into(), num(*x));
+        } else if let Some((_, Some(xs))) = arrays.iter().find(|(k, _)| *k == name) {
+            m.insert(name.into(), arr(xs));
         }
     }
     Value::Object(m)
 }
 
-/// The attribute form of a raw patch as pretty JSON text.
+/// The attribute form of a raw patch as pretty JSON text (keys in canonical order).
 #[must_use]
 pub fn raw_to_json_string(raw: &RawPatch) -> String {
     serde_json::to_string_pretty(&raw_to_value(raw)).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn errs(text: &str) -> Vec<ValidationError> {
+        raw_from_json_str(text).expect("parses").1
+    }
+
+    #[test]
+    fn overflowing_literal_names_its_attribute() {
+        let e = errs(r#"{"P": [0, 1e999, -2e400], "umin": 1E+999, "s": "1e999"}"#);
+        let k: Vec<_> = e.iter().map(|e| (e.attribute.as_str(), e.index)).collect();
+        assert_eq!(
+            k,
+            [("P", Some(1)), ("P", Some(2)), ("umin", None), ("s", None)]
+        );
+        assert!(matches!(&e[0].kind, K::NumberOverflow { literal } if literal == "1e999"));
+    }
+
+    #[test]
+    fn not_json_or_not_object_is_a_parse_error() {
+        for t in [
+            "",
+            "{",
+            "[1,2]",
+            "4",
+            "null",
+            "\"x\"",
+            "{\"nu\": 1e999",
+            "{} {}",
+        ] {
+            assert!(raw_from_json_str(t).is_err(), "{t:?}");
+        }
+        assert!(matches!(
+            raw_from_json_str("[1]"),
+            Err(ParseError::NotAnObject { found: "an array" })
+        ));
+    }
+
+    #[test]
+    fn byte_order_mark_is_ignored() {
+        assert!(raw_from_json_str("\u{feff}{\"nu\": 2}").is_ok());
+    }
+
+    #[test]
+    fn duplicate_key_is_reported() {
+        let e = errs(r#"{"nu": 2, "nu": 3}"#);
+        assert_eq!(e.len(), 1);
+        assert_eq!((e[0].attribute.as_str(), &e[0].kind), ("nu", &K::Duplicate));
+    }
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(suggest("uknots"), Some("uknot"));
+        assert_eq!(suggest("nloops"), Some("trimcurves.nloops"));
+        assert_eq!(suggest("trimcurves.sence"), Some("trimcurves.sense"));
+        assert_eq!(suggest("p"), Some("P"));
+        assert_eq!(suggest("PW"), Some("Pw"));
+        assert_eq!(suggest("U_ORDER"), Some("uorder"));
+        assert_eq!(suggest("colour"), None);
+    }
+
+    #[test]
+    fn value_and_text_agree() {
+        let text = r#"{"nu": 2, "P": [1, "x", [2]], "Pw": 3, "umin": [0.5], "foo": null}"#;
+        let v: Value = serde_json::from_str(text).unwrap();
+        assert_eq!(
+            raw_from_json_str(text).unwrap(),
+            raw_from_value(&v).unwrap()
+        );
+    }
+
+    #[test]
+    fn round_trip_in_canonical_order() {
+        let text = r#"{"vknot": [0, 0, 1, 1], "nu": 2, "P": [0.5, 1e-7, 3]}"#;
+        let (raw, e) = raw_from_json_str(text).unwrap();
+        assert!(e.is_empty());
+        let out = raw_to_json_string(&raw);
+        assert!(out.find("\"nu\"").unwrap() < out.find("\"vknot\"").unwrap());
+        assert!(out.find("\"vknot\"").unwrap() < out.find("\"P\"").unwrap());
+        assert_eq!(raw_from_json_str(&out).unwrap().0, raw);
+    }
 }

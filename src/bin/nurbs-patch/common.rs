@@ -10,8 +10,9 @@ pub const EXIT_INVALID: u8 = 1;
 /// Exit code for unreadable input.
 pub const EXIT_UNREADABLE: u8 = 2;
 
-/// Reads the file (or stdin for `-`), refusing input above the size limit.
-pub fn read_input(path: &str) -> Result<String, ExitCode> {
+/// Reads the file (or stdin for `-`) as UTF-8 text, refusing input above the size limit; the
+/// error is a message for stderr (exit 2).
+pub fn read_input_text(path: &str) -> Result<String, String> {
     let limit = nurbs_patch::limits::MAX_INPUT_BYTES as u64;
     let mut buf = Vec::new();
     let res = if path == "-" {
@@ -19,21 +20,29 @@ pub fn read_input(path: &str) -> Result<String, ExitCode> {
     } else {
         std::fs::File::open(path).and_then(|f| f.take(limit + 1).read_to_end(&mut buf))
     };
+    let name = if path == "-" { "<stdin>" } else { path };
     if let Err(e) = res {
-        eprintln!("error: cannot read {path}: {e}");
-        return Err(ExitCode::from(EXIT_UNREADABLE));
+        return Err(format!("cannot read {name}: {e}"));
     }
     if buf.len() as u64 > limit {
-        eprintln!("error: {path}: input is larger than the limit of {limit} bytes");
-        return Err(ExitCode::from(EXIT_UNREADABLE));
+        return Err(format!(
+            "{name}: input is larger than the limit of {limit} bytes"
+        ));
     }
-    match String::from_utf8(buf) {
-        Ok(s) => Ok(s),
-        Err(_) => {
-            eprintln!("error: {path}: not valid UTF-8 text, so not JSON");
-            Err(ExitCode::from(EXIT_UNREADABLE))
-        }
-    }
+    String::from_utf8(buf).map_err(|e| {
+        format!(
+            "{name}: not valid UTF-8 text (byte {}), so not JSON",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
+/// Reads the file (or stdin for `-`); on failure prints the error and gives exit code 2.
+pub fn read_input(path: &str) -> Result<String, ExitCode> {
+    read_input_text(path).map_err(|message| {
+        eprintln!("error: {message}");
+        ExitCode::from(EXIT_UNREADABLE)
+    })
 }
 
 /// Prints every warning to stderr.
@@ -44,6 +53,8 @@ pub fn print_warnings(report: &Report) {
 }
 
 /// Reads and validates a patch, printing errors and warnings; `Err` carries the exit code.
+/// (For the subcommands that need a valid patch: eval, mesh, diagram.)
+#[allow(dead_code)]
 pub fn load_patch(path: &str) -> Result<Patch, ExitCode> {
     let text = read_input(path)?;
     match Patch::from_json(&text) {

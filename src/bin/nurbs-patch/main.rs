@@ -12,7 +12,15 @@ mod validate_cmd;
 
 /// Validate, evaluate, mesh and draw trimmed NURBS patches in the `nurbs` node attribute form.
 #[derive(Parser)]
-#[command(name = "nurbs-patch", version, about)]
+#[command(
+    name = "nurbs-patch",
+    version,
+    about,
+    after_help = "A patch is a JSON object whose keys are the `nurbs` node's attributes \
+(nu, nv, uorder, vorder, uknot, vknot, P or Pw, ...); see docs/FORMAT.md.\n\n\
+Exit codes: 0 success, 1 invalid patch or bad request (errors on stderr, each naming its \
+attribute), 2 unreadable input (not JSON, not an object, file cannot be read) or bad usage."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -20,7 +28,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Check a patch against every rule; exit 0 valid, 1 invalid, 2 unreadable.
+    /// Check a patch against every rule of the format; exit 0 valid, 1 invalid, 2 unreadable.
+    ///
+    /// Every problem is reported at once, one per line on stderr, each naming its attribute
+    /// (and index), e.g. `error: uknot[5]: knots must be non-decreasing (0.7 after 0.8)`.
     Validate(validate_cmd::Args),
 }
 
@@ -29,7 +40,11 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     match cli.command {
