@@ -11,8 +11,10 @@ use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 use crate::error::{Report, ValidationError, Warning};
+use crate::mesh::Mesh;
 use crate::model::Patch;
-use from_js::{read_array, read_patch, type_phrase, Input};
+use crate::tessellate::{TessellateError, TessellateOptions};
+use from_js::{is_array, object_keys, read_array, read_patch, type_phrase, Input};
 
 /// Largest grid accepted by `evaluateGrid` (points): the result holds 6 doubles per point.
 pub const MAX_GRID_POINTS: usize = 1 << 22;
@@ -168,10 +170,6 @@ fn vec3(a: glam::DVec3) -> Array {
     Array::of3(&a.x.into(), &a.y.into(), &a.z.into())
 }
 
-fn flatten(points: &[[f64; 3]]) -> Vec<f64> {
-    points.iter().flatten().copied().collect()
-}
-
 #[wasm_bindgen]
 impl NurbsPatch {
     /// Parses and validates a JSON string or a plain object (arrays may be typed arrays).
@@ -290,18 +288,111 @@ fn invalid_args(errors: &[ValidationError]) -> JsValue {
     js_error(&msg, errors_array(errors), Array::new())
 }
 
-#[allow(dead_code)]
-fn typed_f32(xs: &[[f64; 3]]) -> Float32Array {
-    let v: Vec<f32> = xs.iter().flatten().map(|&x| x as f32).collect();
-    Float32Array::new_from_slice(&v)
+/// Largest `maxTriangles` accepted from JavaScript: the module's memory is at most 4 GiB, and a
+/// mesh plus its triangulation needs a few hundred bytes per triangle.
+pub const MAX_TRIANGLES: usize = 1 << 22;
+
+/// Reads `{tolerance?, maxEdge?, maxTriangles?}` (or `undefined`); unknown keys are errors.
+fn tessellate_options(options: &JsValue) -> Result<TessellateOptions, JsValue> {
+    let mut out = TessellateOptions::default();
+    for (key, val) in option_entries(options, &["tolerance", "maxEdge", "maxTriangles"])? {
+        match key.as_str() {
+            "tolerance" => out.tolerance = Some(option_number(&key, &val)?),
+            "maxEdge" => out.max_edge = Some(option_number(&key, &val)?),
+            _ => {
+                let n = option_number(&key, &val)?;
+                if !(n >= 1.0 && n.fract() == 0.0 && n <= MAX_TRIANGLES as f64) {
+                    return Err(simple_error(
+                        Some("maxTriangles"),
+                        "BadOption",
+                        &format!("maxTriangles: must be an integer in 1..={MAX_TRIANGLES}, got {n}"),
+                    ));
+                }
+                out.max_triangles = n as usize;
+            }
+        }
+    }
+    Ok(out)
 }
 
-#[allow(dead_code)]
-fn typed_u32(xs: &[u32]) -> Uint32Array {
-    Uint32Array::new_from_slice(xs)
+/// The own keys of an options object with their values, `undefined` ones skipped; an `Error`
+/// for a key not in `known` (with the nearest known key), or for a non-object.
+fn option_entries(options: &JsValue, known: &[&str]) -> Result<Vec<(String, JsValue)>, JsValue> {
+    if options.is_undefined() || options.is_null() {
+        return Ok(Vec::new());
+    }
+    if !options.is_object() || is_array(options).unwrap_or(true) {
+        return Err(simple_error(
+            Some("options"),
+            "WrongType",
+            &format!("options: expected an object, got {}", type_phrase(options)),
+        ));
+    }
+    let keys = object_keys(options)
+        .map_err(|_| simple_error(Some("options"), "WrongType", "options: reading the keys threw"))?;
+    let mut out = Vec::new();
+    for k in 0..keys.length() {
+        let Some(key) = keys.get(k).as_string() else { continue };
+        if !known.contains(&key.as_str()) {
+            let near = known.iter().find(|n| n.eq_ignore_ascii_case(&key) || n.to_ascii_lowercase().starts_with(&key.to_ascii_lowercase()));
+            let hint = near.map_or(String::new(), |n| format!(" (did you mean `{n}`?)"));
+            return Err(simple_error(
+                Some(&key),
+                "UnknownOption",
+                &format!("{key}: unknown option{hint}; the options are {}", known.join(", ")),
+            ));
+        }
+        let val = Reflect::get(options, &JsValue::from_str(&key)).map_err(|_| {
+            simple_error(Some(&key), "WrongType", &format!("{key}: reading the option threw"))
+        })?;
+        if !val.is_undefined() {
+            out.push((key, val));
+        }
+    }
+    Ok(out)
 }
 
-#[allow(dead_code)]
-fn typed_f64(xs: &[[f64; 3]]) -> Float64Array {
-    Float64Array::new_from_slice(&flatten(xs))
+fn option_number(key: &str, val: &JsValue) -> Result<f64, JsValue> {
+    val.as_f64().ok_or_else(|| {
+        simple_error(Some(key), "WrongType", &format!("{key}: expected a number, got {}", type_phrase(val)))
+    })
+}
+
+fn tessellate_error(e: &TessellateError) -> JsValue {
+    let (attr, kind) = match e {
+        TessellateError::BadTolerance { .. } => ("tolerance", "BadTolerance"),
+        TessellateError::BadMaxEdge { .. } => ("maxEdge", "BadMaxEdge"),
+        TessellateError::TooManyTriangles { .. } => ("maxTriangles", "TooManyTriangles"),
+        _ => ("tessellate", "Internal"),
+    };
+    let msg = e.to_string().replacen("max_edge:", "maxEdge:", 1).replacen("max_triangles:", "maxTriangles:", 1);
+    simple_error(Some(attr), kind, &msg)
+}
+
+fn mesh_object(mesh: &Mesh) -> JsValue {
+    let f32s = |xs: &mut dyn Iterator<Item = f64>| xs.map(|x| x as f32).collect::<Vec<f32>>();
+    let positions64: Vec<f64> = mesh.positions.iter().flatten().copied().collect();
+    let positions = f32s(&mut positions64.iter().copied());
+    let normals = f32s(&mut mesh.normals.iter().flatten().copied());
+    let uvs = f32s(&mut mesh.uvs.iter().flatten().copied());
+    let o: JsValue = Object::new().into();
+    set(&o, "positions", Float32Array::new_from_slice(&positions));
+    set(&o, "positions64", Float64Array::new_from_slice(&positions64));
+    set(&o, "normals", Float32Array::new_from_slice(&normals));
+    set(&o, "uvs", Float32Array::new_from_slice(&uvs));
+    set(&o, "indices", Uint32Array::new_from_slice(&mesh.indices));
+    set(&o, "maxDeviation", mesh.max_deviation);
+    set(&o, "tolerance", mesh.tolerance);
+    o
+}
+
+#[wasm_bindgen]
+impl NurbsPatch {
+    /// Triangulates the trimmed patch: `{positions, positions64, normals, uvs, indices,
+    /// maxDeviation, tolerance}`. Throws an `Error` naming a bad option.
+    pub fn tessellate(&self, options: &JsValue) -> Result<JsValue, JsValue> {
+        let opts = tessellate_options(options)?;
+        let mesh = crate::tessellate::tessellate(&self.patch, &opts).map_err(|e| tessellate_error(&e))?;
+        Ok(mesh_object(&mesh))
+    }
 }

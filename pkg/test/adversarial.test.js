@@ -64,7 +64,7 @@ const adversarial = [
   ['1e9 claimed by trim counts', { ...bilinear(), 'trimcurves.nloops': 1e9, 'trimcurves.ncurves': [1e9], 'trimcurves.n': [1e9], 'trimcurves.order': [4], 'trimcurves.knot': [0], 'trimcurves.min': [0], 'trimcurves.max': [1], 'trimcurves.u': [0], 'trimcurves.v': [0], 'trimcurves.w': [1], 'trimcurves.sense': [0] }, 'trimcurves.nloops'],
   ['deeply nested arrays', { ...bilinear(), P: deepArray(100000) }, 'P'],
   ['nested objects', { ...bilinear(), uknot: { a: { b: { c: [1, 2, 3] } } } }, 'uknot'],
-  ['deeply nested JSON text', deepJson(100000), null],
+  ['deeply nested JSON text', deepJson(100000), undefined],
   ['BigInt64Array', { ...bilinear(), P: new BigInt64Array(12) }, 'P'],
   ['DataView', { ...bilinear(), P: new DataView(new ArrayBuffer(96)) }, 'P'],
   ['null attribute', { ...bilinear(), uknot: null }, 'uknot'],

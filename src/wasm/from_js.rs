@@ -26,9 +26,9 @@ const MAX_REPORTED_KEYS: usize = 32;
 #[wasm_bindgen]
 extern "C" {
     #[wasm_bindgen(catch, js_namespace = Object, js_name = keys)]
-    fn object_keys(o: &JsValue) -> Result<Array, JsValue>;
+    pub(crate) fn object_keys(o: &JsValue) -> Result<Array, JsValue>;
     #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
-    fn is_array(v: &JsValue) -> Result<bool, JsValue>;
+    pub(crate) fn is_array(v: &JsValue) -> Result<bool, JsValue>;
 }
 
 /// What a JavaScript input is, for [`read_patch`].
