@@ -142,6 +142,12 @@ pub enum ValidationErrorKind {
         /// Human-readable explanation including the numbers involved.
         detail: String,
     },
+    /// A count disagrees with the arrays it sizes, which agree among themselves (so the count,
+    /// not the arrays, is reported).
+    CountMismatch {
+        /// Human-readable explanation including the numbers involved.
+        detail: String,
+    },
     /// Both `P` and `Pw`, or neither, were given.
     ControlPoints {
         /// Human-readable explanation.
@@ -265,6 +271,7 @@ impl ValidationError {
                 fmt_num(*value)
             ),
             K::BadRange { detail } => detail.clone(),
+            K::CountMismatch { detail } => detail.clone(),
             K::ControlPoints { detail } => detail.clone(),
             K::NonPositiveWeight { value } => {
                 format!("weights must be > 0, got {}", fmt_num(*value))

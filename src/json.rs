@@ -274,6 +274,8 @@ enum Field {
         bad: Vec<(usize, Other)>,
         /// How many entries are not numbers.
         nbad: usize,
+        /// How many entries are arrays.
+        nnested: usize,
         /// Whether a limit stopped storing.
         over_limit: bool,
     },
@@ -328,7 +330,7 @@ impl<'de> Visitor<'de> for FieldSeed<'_> {
             .min(limits::MAX_ARRAY_LEN)
             .min(self.budget.get());
         let mut values = Vec::with_capacity(cap);
-        let (mut len, mut nbad, mut bad, mut over_limit) = (0usize, 0usize, Vec::new(), false);
+        let (mut len, mut nbad, mut nnested, mut bad, mut over_limit) = (0usize, 0usize, 0usize, Vec::new(), false);
         while let Some(e) = seq.next_element::<Elem>()? {
             if len >= limits::MAX_ARRAY_LEN || self.budget.get() == 0 {
                 over_limit = true;
@@ -338,6 +340,7 @@ impl<'de> Visitor<'de> for FieldSeed<'_> {
                 values.push(match e {
                     Elem::Number(x) => x,
                     Elem::Other(o) => {
+                        nnested += usize::from(o == Other::Array);
                         if bad.len() < MAX_REPORTED_ENTRIES {
                             bad.push((len, o));
                         }
@@ -353,6 +356,7 @@ impl<'de> Visitor<'de> for FieldSeed<'_> {
             len,
             bad,
             nbad,
+            nnested,
             over_limit,
         })
     }
@@ -453,6 +457,7 @@ fn store(raw: &mut RawPatch, name: &'static str, field: Field, errors: &mut Vec<
             len,
             bad,
             nbad,
+            nnested,
             over_limit,
         } => {
             if over_limit {
@@ -470,6 +475,12 @@ fn store(raw: &mut RawPatch, name: &'static str, field: Field, errors: &mut Vec<
                         limit: limit as u128,
                     },
                 ));
+                return;
+            }
+            if nnested == len && len > 1 {
+                // An array of arrays (e.g. points as [x, y, z] triples): one error, not one per entry.
+                let expected = "a flat array of numbers (write the values one after another, not as nested arrays)";
+                errors.push(ValidationError::new(name, None, wrong(expected, format!("an array of {len} arrays"))));
                 return;
             }
             for (i, o) in bad {

@@ -31,6 +31,3 @@ pub const MAX_ABS_VALUE: f64 = 1e12;
 /// Smallest accepted weight (`Pw`'s w and `trimcurves.w`), besides being > 0: dividing by a weight
 /// or its square then stays finite.
 pub const MIN_WEIGHT: f64 = 1e-12;
-/// Largest nesting depth of JSON arrays/objects in the input: the JSON parser (serde_json) rejects
-/// deeper input as unreadable before it recurses further.
-pub const MAX_JSON_DEPTH: usize = 128;

@@ -113,7 +113,17 @@ pub fn validate_raw(raw: RawPatch, errors: Vec<ValidationError>) -> Result<Patch
         })
         .map(|e| e.attribute.clone())
         .collect();
+    // A misspelled key (`uknots`) already says "did you mean `uknot`?": the attribute it names
+    // counts as given, so it is not also reported missing.
+    let misspelled = errors
+        .iter()
+        .filter_map(|e| match e.kind {
+            K::UnknownAttribute { suggestion: Some(s) } => Some(s.to_string()),
+            _ => None,
+        })
+        .collect();
     let mut v = Validator {
+        misspelled,
         errors,
         warnings: Vec::new(),
         unreadable,
@@ -160,6 +170,8 @@ struct Validator {
     warnings: Vec<Warning>,
     /// Attributes present in the input whose value could not be read (already reported).
     unreadable: Vec<String>,
+    /// Attributes that an unknown key probably meant (already reported with the suggestion).
+    misspelled: Vec<String>,
 }
 
 impl Validator {
@@ -171,8 +183,15 @@ impl Validator {
         self.warnings.push(Warning::new(attr, index, kind));
     }
 
+    /// Whether the attribute was given but cannot be used: its value has a type error, or a
+    /// misspelled key meant it. Either way it is already reported.
     fn is_unreadable(&self, attr: &str) -> bool {
-        self.unreadable.iter().any(|a| a == attr)
+        self.unreadable.iter().chain(&self.misspelled).any(|a| a == attr)
+    }
+
+    /// Whether the attribute is really in the input (readable or not), ignoring misspellings.
+    fn in_input<T>(&self, attr: &str, value: &Option<T>) -> bool {
+        value.is_some() || self.unreadable.iter().any(|a| a == attr)
     }
 
     /// Whether the attribute was given at all (readable or not).
@@ -364,6 +383,7 @@ impl Validator {
                 (nu, nv) = (None, None);
             }
         }
+        let (nu, nv) = self.blame_surface_counts(raw, nu, nv, uorder, vorder);
         let u = self.axis(
             Axis::U,
             nu,
@@ -390,6 +410,44 @@ impl Validator {
             urange,
             vrange,
         })
+    }
+
+    /// If the knot vector and the control points agree on a different `nu` (or `nv`) than the one
+    /// given, the count is the mistake: one [`K::CountMismatch`] on it (and it is not used further).
+    fn blame_surface_counts(
+        &mut self,
+        raw: &RawPatch,
+        nu: Option<usize>,
+        nv: Option<usize>,
+        uorder: Option<usize>,
+        vorder: Option<usize>,
+    ) -> (Option<usize>, Option<usize>) {
+        let (pts, stride, pattr) = match (&raw.p, &raw.pw) {
+            (Some(p), None) => (p.len(), 3, "P"),
+            (None, Some(pw)) => (pw.len(), 4, "Pw"),
+            _ => return (nu, nv),
+        };
+        let mut out = [nu, nv];
+        let given = [(nu, nv, uorder, &raw.uknot), (nv, nu, vorder, &raw.vknot)];
+        for (k, (n, other, order, knots)) in given.into_iter().enumerate() {
+            let (Some(n), Some(other), Some(order), Some(knots)) = (n, other, order, knots) else {
+                continue;
+            };
+            let from_knots = knots.len().checked_sub(order);
+            let from_pts = (pts % (stride * other) == 0).then(|| pts / (stride * other));
+            if let (Some(a), Some(b)) = (from_knots, from_pts) {
+                if a == b && a != n && a >= 2 {
+                    let [nattr, oattr, kattr, _, _] = if k == 0 { Axis::U.names() } else { Axis::V.names() };
+                    let detail = format!(
+                        "{nattr} = {n}, but {kattr} ({} values = {nattr} + {oattr}) and {pattr} ({pts} values = {stride} * nu * nv) both fit {nattr} = {a}: correct {nattr}",
+                        knots.len()
+                    );
+                    self.err(nattr, None, K::CountMismatch { detail });
+                    out[k] = None;
+                }
+            }
+        }
+        (out[0], out[1])
     }
 
     /// Knot vector and active range along one direction (D4, D5, D8).
@@ -534,27 +592,21 @@ impl Validator {
             (true, false) => ("P", raw.p.as_deref()?, 3usize, false),
             (false, true) => ("Pw", raw.pw.as_deref()?, 4usize, true),
         };
+        // With a wrong length the layout (which entry is a weight) is unknown: check numbers only.
+        let expected = nu.zip(nv).map(|(nu, nv)| nu * nv * stride);
+        let layout_ok = expected.is_none_or(|e| e == values.len());
         let mut ok = true;
         for (i, &x) in values.iter().enumerate() {
-            ok &= if rational && i % 4 == 3 {
+            ok &= if rational && layout_ok && i % 4 == 3 {
                 self.weight(attr, i, x)
             } else {
                 self.number(attr, Some(i), x)
             };
         }
-        let (nu, nv) = (nu?, nv?);
-        let expected = nu * nv * stride;
+        let (nu, nv, expected) = (nu?, nv?, expected?);
         if values.len() != expected {
             let rule = format!("{stride} * nu * nv = {stride} * {nu} * {nv}");
-            self.err(
-                attr,
-                None,
-                K::WrongLength {
-                    expected,
-                    actual: values.len(),
-                    rule,
-                },
-            );
+            self.err(attr, None, K::WrongLength { expected, actual: values.len(), rule });
             return None;
         }
         if !ok {

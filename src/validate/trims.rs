@@ -49,7 +49,21 @@ impl Validator {
             self.given(TRIM_NAMES[9], &t.w),
             self.given(TRIM_NAMES[10], &t.sense),
         ];
-        if !given.contains(&true) {
+        let in_input = [
+            self.in_input(TRIM_NAMES[0], &t.nloops),
+            self.in_input(TRIM_NAMES[1], &t.ncurves),
+            self.in_input(TRIM_NAMES[2], &t.n),
+            self.in_input(TRIM_NAMES[3], &t.order),
+            self.in_input(TRIM_NAMES[4], &t.knot),
+            self.in_input(TRIM_NAMES[5], &t.min),
+            self.in_input(TRIM_NAMES[6], &t.max),
+            self.in_input(TRIM_NAMES[7], &t.u),
+            self.in_input(TRIM_NAMES[8], &t.v),
+            self.in_input(TRIM_NAMES[9], &t.w),
+            self.in_input(TRIM_NAMES[10], &t.sense),
+        ];
+        // A lone misspelled key (`nloops`) is reported as unknown, not as an incomplete set.
+        if !in_input.contains(&true) {
             return Some(Vec::new());
         }
         let missing: Vec<&'static str> = TRIM_NAMES
@@ -105,7 +119,15 @@ impl Validator {
             ok
         });
 
-        // One entry per loop.
+        // One entry per loop. If both per-loop arrays agree on another count, nloops is the mistake.
+        let loop_arrays = [
+            ("trimcurves.ncurves", t.ncurves.as_ref().map(Vec::len)),
+            ("trimcurves.sense", t.sense.as_ref().map(Vec::len)),
+        ];
+        let nloops = nloops.map(|nl| {
+            let what = format!("trimcurves.nloops = {nl}");
+            self.blame_count("trimcurves.nloops", &what, nl, &loop_arrays, "one per loop").unwrap_or(nl)
+        });
         let per_loop_ok = |v: &mut Self, attr: &str, len: Option<usize>| match (nloops, len) {
             (Some(nl), Some(len)) if len != nl => {
                 let rule = format!("one per loop: trimcurves.nloops = {nl}");
@@ -147,6 +169,24 @@ impl Validator {
             }
             other => other.map(|t| t as usize),
         };
+        // If the per-curve arrays agree on another count, the sum of ncurves is the mistake.
+        let curve_arrays = [
+            ("trimcurves.n", t.n.as_ref().map(Vec::len)),
+            ("trimcurves.order", t.order.as_ref().map(Vec::len)),
+            ("trimcurves.min", t.min.as_ref().map(Vec::len)),
+            ("trimcurves.max", t.max.as_ref().map(Vec::len)),
+        ];
+        let mut ncurves = ncurves;
+        let total = total.map(|total| {
+            let what = format!("the sum of trimcurves.ncurves, {total},");
+            match self.blame_count("trimcurves.ncurves", &what, total, &curve_arrays, "one per curve") {
+                Some(len) => {
+                    ncurves = None; // the loops cannot be formed
+                    len
+                }
+                None => total,
+            }
+        });
         let per_curve_ok = |v: &mut Self, attr: &str, len: Option<usize>| match (total, len) {
             (Some(total), Some(len)) if len != total => {
                 let rule = format!("one per curve: the sum of trimcurves.ncurves = {total}");
@@ -190,6 +230,23 @@ impl Validator {
             }
             other => other.map(|t| t as usize),
         };
+        // If u, v and w agree on another count, the n entries are the mistake.
+        let point_arrays = [
+            ("trimcurves.u", t.u.as_ref().map(Vec::len)),
+            ("trimcurves.v", t.v.as_ref().map(Vec::len)),
+            ("trimcurves.w", t.w.as_ref().map(Vec::len)),
+        ];
+        let mut ns = ns;
+        let npts = npts.and_then(|npts| {
+            let what = format!("the sum of trimcurves.n, {npts},");
+            match self.blame_count("trimcurves.n", &what, npts, &point_arrays, "one per control point") {
+                Some(_) => {
+                    ns = None; // the knot count and the curves cannot be formed
+                    None
+                }
+                None => Some(npts),
+            }
+        });
         let concat_ok =
             |v: &mut Self, attr: &str, len: Option<usize>, expected: Option<usize>, rule: &str| {
                 match (expected, len) {
@@ -288,6 +345,32 @@ impl Validator {
         surface.map(|_| loops)
     }
 
+    /// When every readable array of `arrays` (at least two) has the same length and it is not
+    /// `count`, the count is the likely mistake: reports one [`K::CountMismatch`] on `count_attr`
+    /// and returns the arrays' length.
+    fn blame_count(
+        &mut self,
+        count_attr: &str,
+        what: &str,
+        count: usize,
+        arrays: &[(&str, Option<usize>)],
+        per: &str,
+    ) -> Option<usize> {
+        let lens: Vec<(&str, usize)> = arrays.iter().filter_map(|&(a, l)| l.map(|l| (a, l))).collect();
+        let len = lens.first()?.1;
+        if lens.len() < 2 || len == count || lens.iter().any(|&(_, l)| l != len) {
+            return None;
+        }
+        let names: Vec<&str> = lens.iter().map(|&(a, _)| a).collect();
+        let names = match names.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+            _ => names.join(""),
+        };
+        let detail = format!("{what} does not match {names}, which all have {len} entries ({per}): correct {count_attr}");
+        self.err(count_attr, None, K::CountMismatch { detail });
+        Some(len)
+    }
+
     /// `trimcurves.sense`: every entry 0 or 1.
     fn senses(&mut self, values: &[f64]) -> Option<Vec<Sense>> {
         let mut out = Some(Vec::with_capacity(values.len()));
@@ -365,10 +448,10 @@ impl Validator {
         let valid = kv.valid_range();
         let (lo, hi) = valid_range_indices(koff, kv, kv.declared_order());
         let mut ok = true;
-        for (attr, t) in [("trimcurves.min", tmin), ("trimcurves.max", tmax)] {
+        for (attr, name, t) in [("trimcurves.min", "min", tmin), ("trimcurves.max", "max", tmax)] {
             if t < valid.min || t > valid.max {
                 let detail = format!(
-                    "curve {i}: {} lies outside the curve's valid range [trimcurves.knot[{lo}], trimcurves.knot[{hi}]] = [{}, {}]",
+                    "curve {i}: {name} = {} lies outside the curve's valid range [trimcurves.knot[{lo}], trimcurves.knot[{hi}]] = [{}, {}]",
                     fmt_num(t),
                     fmt_num(valid.min),
                     fmt_num(valid.max)
