@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod common;
+mod mesh_cmd;
 mod validate_cmd;
 
 /// Validate, evaluate, mesh and draw trimmed NURBS patches in the `nurbs` node attribute form.
@@ -33,6 +34,8 @@ enum Command {
     /// Every problem is reported at once, one per line on stderr, each naming its attribute
     /// (and index), e.g. `error: uknot[5]: knots must be non-decreasing (0.7 after 0.8)`.
     Validate(validate_cmd::Args),
+    /// Triangulate a patch to a tolerance and write JSON, OBJ, GLB or STL.
+    Mesh(mesh_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -49,5 +52,6 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Validate(a) => validate_cmd::run(a),
+        Command::Mesh(a) => mesh_cmd::run(a),
     }
 }
