@@ -208,6 +208,10 @@ def valid_fixtures():
     yield "large-values-within-limits", edit(B, P=[x * 1e11 for x in B["P"]],
                                              uknot=[x * 1e11 for x in B["uknot"]])
     yield "gap-within-tolerance", setitem(T, "__u", 1, 0.9 + 1e-9)   # 1e-6 of the diagonal is 1.4e-6
+    # Warnings only (D6): a lone sense-0 loop outside the range keeps nothing.
+    yield "empty-kept-region", edit(B, **trims([(0, [polygon([(2, 2), (3, 2), (3, 3), (2, 3)])])]))
+    yield "loops-crossing-each-other", edit(B, **trims([(1, [polygon([(.1, .1), (.6, .1), (.6, .6), (.1, .6)])]),
+                                                        (1, [polygon([(.4, .4), (.9, .4), (.9, .9), (.4, .9)])])]))
 
 
 def invalid_fixtures():
@@ -334,6 +338,8 @@ def invalid_fixtures():
     open_circle = copy.deepcopy(T)
     open_circle["trimcurves.max"][4] = 0.75       # the circle stops at three quarters
     yield "trim-single-curve-loop-open", open_circle, "trimcurves", None, "LoopGap"
+    yield "trim-loop-crosses-itself", edit(B, **trims([(0, [polygon([(.2, .2), (.8, .8), (.8, .2), (.2, .8)])])])), \
+        "trimcurves", None, "SelfIntersection"
     yield "trim-gap-above-tolerance", setitem(T, "__u", 1, 0.9 + 1e-5), "trimcurves", None, "LoopGap"
     # Raw text fixtures (JSON that a dict cannot express).
     yield "duplicate-key", '{"nu": 4, "nu": 4, ' + json.dumps(B)[1:].replace('"nu": 4, ', '', 1), "nu", None, "Duplicate"
