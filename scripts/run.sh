@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
-# `make run`: until the editor lands, validates the bundled example with the CLI.
+# `make run`: installs what is missing (wasm32 target, wasm-bindgen CLI), builds the editor and
+# serves it on 127.0.0.1:${PORT:-8080} in the foreground (Ctrl-C stops it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo run --quiet --bin nurbs-patch -- validate examples/patches/trimmed-bicubic.json && echo "examples/patches/trimmed-bicubic.json is valid"
+SKIP_CHROMIUM=1 bash scripts/setup.sh
+bash scripts/build-web.sh
+exec python3 scripts/serve.py web/dist "${PORT:-8080}"

@@ -1,0 +1,345 @@
+//! The editor app: persisted [`Settings`], the [`Editor`] document, caches rebuilt when the
+//! document changes (mesh, GPU buffers), the panels, and the commands they return.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use egui::{Rect, Ui};
+use serde::{Deserialize, Serialize};
+
+use crate::preview::{self, PreviewMesh};
+use crate::state::Editor;
+use crate::view3d::{self, Camera, GpuData, Renderer, Show3d};
+use crate::{diagram_view, panels, platform, EXAMPLES};
+
+/// The example loaded on first start.
+pub const DEFAULT_EXAMPLE: &str = "trimmed-bicubic.json";
+
+/// What is persisted across reloads (eframe storage).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default)]
+pub struct Settings {
+    /// The document in the attribute form.
+    pub patch_json: String,
+    /// Tessellation tolerance as a fraction of the model size (control-box diagonal).
+    pub tolerance_rel: f64,
+    /// 3D view layers.
+    pub show: Show3d,
+    /// 3D camera.
+    pub camera: Camera,
+    /// Draw the mesh over the diagram.
+    pub mesh_overlay: bool,
+    /// Fit the camera to the next valid patch.
+    pub fit_pending: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            patch_json: example(DEFAULT_EXAMPLE).unwrap_or_default().to_string(),
+            tolerance_rel: 1.0e-3,
+            show: Show3d::default(),
+            camera: Camera::default(),
+            mesh_overlay: false,
+            fit_pending: true,
+        }
+    }
+}
+
+/// The text of a bundled example.
+#[must_use]
+pub fn example(name: &str) -> Option<&'static str> {
+    EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// A UI action, run at the end of the frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Undo one step.
+    Undo,
+    /// Redo one step.
+    Redo,
+    /// Load a bundled example by name.
+    LoadExample(String),
+    /// Load JSON text (opened or dropped file).
+    LoadText(String, String),
+    /// Show the file picker.
+    Open,
+    /// Download the document as JSON.
+    SaveJson,
+    /// Download the mesh as OBJ.
+    ExportObj,
+    /// Download the mesh as GLB.
+    ExportGlb,
+    /// Download the trim diagram as PNG.
+    ExportPng,
+    /// Frame the patch in the 3D view.
+    FitView,
+}
+
+/// The editor application (platform-independent; `web.rs` wraps it for eframe).
+pub struct EditorApp {
+    /// Persisted settings (the patch JSON is refreshed from the document on save).
+    pub settings: Settings,
+    /// The document.
+    pub editor: Editor,
+    /// The current display mesh (of the last valid patch).
+    pub mesh: PreviewMesh,
+    mesh_key: Option<(u64, u64)>,
+    gpu: Arc<GpuData>,
+    renderer: Renderer,
+    /// Widget rects of this frame, by name (published for tests).
+    pub rects: BTreeMap<String, Rect>,
+    handles3d: Vec<(usize, egui::Pos2)>,
+    trim_handles: Vec<(usize, usize, usize, egui::Pos2)>,
+    /// The selected control point (table row / 3D handle).
+    pub selected_point: Option<usize>,
+    frame: u64,
+    /// Milliseconds of the last UI pass (including any re-mesh).
+    pub frame_ms: f64,
+    /// A message for the status line (exports etc.).
+    pub status: String,
+}
+
+impl EditorApp {
+    /// An app from persisted settings (a bad stored document falls back to the default example).
+    #[must_use]
+    pub fn new(settings: Settings) -> Self {
+        let editor = Editor::from_json(&settings.patch_json)
+            .or_else(|_| Editor::from_json(example(DEFAULT_EXAMPLE).unwrap_or("{}")))
+            .unwrap_or_else(|_| Editor::new(nurbs_patch::RawPatch::default()));
+        EditorApp {
+            settings,
+            editor,
+            mesh: PreviewMesh::default(),
+            mesh_key: None,
+            gpu: Arc::new(GpuData::default()),
+            renderer: Renderer::default(),
+            rects: BTreeMap::new(),
+            handles3d: Vec::new(),
+            trim_handles: Vec::new(),
+            selected_point: None,
+            frame: 0,
+            frame_ms: 0.0,
+            status: String::new(),
+        }
+    }
+
+    /// The absolute tolerance for the current patch.
+    #[must_use]
+    pub fn tolerance(&self) -> f64 {
+        self.editor.patch().map_or(self.settings.tolerance_rel, |p| self.settings.tolerance_rel * preview::model_size(p))
+    }
+
+    /// Re-meshes when the valid patch or the tolerance changed.
+    pub fn refresh_mesh(&mut self) {
+        let key = (self.editor.patch_revision(), self.settings.tolerance_rel.to_bits());
+        if self.mesh_key == Some(key) {
+            return;
+        }
+        self.mesh_key = Some(key);
+        let Some(patch) = self.editor.patch() else { return };
+        let tol = self.tolerance();
+        self.mesh = preview::mesh(patch, tol);
+        let iso = preview::isoparms(patch, 64);
+        let size = preview::model_size(patch) as f32;
+        self.gpu = Arc::new(GpuData::build(self.editor.patch_revision() * 1_000_003 + self.frame, &self.mesh, &iso, size * 0.03));
+        if self.settings.fit_pending {
+            let (lo, hi) = patch.surface().control_bounds();
+            self.settings.camera.fit([lo.x as f32, lo.y as f32, lo.z as f32], [hi.x as f32, hi.y as f32, hi.z as f32]);
+            self.settings.fit_pending = false;
+        }
+    }
+
+    /// Runs one command.
+    pub fn run(&mut self, ctx: &egui::Context, cmd: Command) {
+        match cmd {
+            Command::Undo => self.editor.undo(),
+            Command::Redo => self.editor.redo(),
+            Command::LoadExample(name) => {
+                if let Some(text) = example(&name) {
+                    self.editor.load_json(&name, text);
+                    self.settings.fit_pending = true;
+                }
+            }
+            Command::LoadText(name, text) => {
+                if self.editor.load_json(&name, &text) {
+                    self.settings.fit_pending = true;
+                    self.status = format!("opened {name}");
+                }
+            }
+            Command::Open => platform::open_file_dialog(ctx),
+            Command::SaveJson => platform::download("patch.json", "application/json", self.editor.to_json().as_bytes()),
+            Command::ExportObj | Command::ExportGlb | Command::ExportPng => self.export(&cmd),
+            Command::FitView => {
+                self.settings.fit_pending = true;
+                self.mesh_key = None;
+            }
+        }
+    }
+
+    fn export(&mut self, cmd: &Command) {
+        let Some(_patch) = self.editor.patch() else {
+            self.status = "nothing to export: no valid patch".into();
+            return;
+        };
+        self.status = match cmd {
+            Command::ExportObj | Command::ExportGlb | Command::ExportPng => {
+                "export: waiting for the core's exporters (not on main yet)".into()
+            }
+            _ => String::new(),
+        };
+    }
+
+    /// One frame of the whole UI.
+    pub fn ui(&mut self, ui: &mut Ui) {
+        let t0 = web_time::Instant::now();
+        let ctx = ui.ctx().clone();
+        self.frame += 1;
+        self.rects.clear();
+        let mut cmds: Vec<Command> = Vec::new();
+
+        // Files dropped on the page or opened with the picker.
+        platform::read_dropped(&ctx, ctx.input(|i| i.raw.dropped_files.clone()));
+        for (name, text) in platform::take_opened() {
+            cmds.push(Command::LoadText(name, text));
+        }
+        // Keyboard undo / redo.
+        let (undo, redo) = ctx.input_mut(|i| {
+            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
+                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+            (undo, redo)
+        });
+        if undo && !ctx.egui_wants_keyboard_input() {
+            cmds.push(Command::Undo);
+        }
+        if redo && !ctx.egui_wants_keyboard_input() {
+            cmds.push(Command::Redo);
+        }
+
+        self.refresh_mesh();
+
+        egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self, &mut cmds));
+        egui::Panel::bottom("validation").resizable(true).default_size(110.0).show(ui, |ui| {
+            panels::validation(ui, self);
+        });
+        egui::Panel::left("attributes").resizable(true).default_size(340.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| panels::side(ui, self));
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.views(ui));
+
+        for c in cmds {
+            self.run(&ctx, c);
+        }
+        self.refresh_mesh();
+        self.frame_ms = t0.elapsed().as_secs_f64() * 1000.0;
+        platform::publish(&self.state_json());
+    }
+
+    fn views(&mut self, ui: &mut Ui) {
+        let full = ui.available_rect_before_wrap();
+        let split = full.width() * 0.58;
+        let left = Rect::from_min_max(full.min, egui::pos2(full.left() + split - 3.0, full.bottom()));
+        let right = Rect::from_min_max(egui::pos2(full.left() + split + 3.0, full.top()), full.max);
+        self.rects.insert("view3d".into(), left);
+        self.rects.insert("diagram".into(), right);
+
+        // 3D view with the control net of the document being edited.
+        let net = self.net();
+        let mut ui3 = ui.new_child(egui::UiBuilder::new().max_rect(left));
+        let out = view3d::ui(
+            &mut ui3,
+            &mut self.settings.camera,
+            &self.settings.show,
+            &self.renderer,
+            &self.gpu,
+            net.as_ref().map(|(nu, nv, p)| (*nu, *nv, p.as_slice())),
+            self.selected_point,
+        );
+        self.handles3d = out.handles;
+        if let Some((k, p)) = out.dragged {
+            if let Some(old) = self.editor.point(k) {
+                self.selected_point = Some(k);
+                self.editor.set_point(k, [p[0], p[1], p[2], old[3]], Some(&format!("drag P{k}")));
+            }
+        }
+        if out.drag_ended {
+            self.editor.end_coalesce();
+        }
+
+        let loops = self.editor.loops();
+        let mut uid = ui.new_child(egui::UiBuilder::new().max_rect(right));
+        let out = diagram_view::ui(&mut uid, self.editor.patch(), &self.mesh, loops.as_deref(), self.settings.mesh_overlay);
+        self.trim_handles = out.handles;
+        if let (Some((li, ci, k, uv)), Some(mut loops)) = (out.dragged, loops) {
+            if let Some(c) = loops.get_mut(li).and_then(|l| l.curves.get_mut(ci)) {
+                // Keep a closed curve closed: coinciding first and last points move together.
+                let last = c.pts.len() - 1;
+                let (a, b) = (c.point(0), c.point(last));
+                let closed = last > 0 && (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-12;
+                c.set_point(k, uv);
+                if closed && (k == 0 || k == last) {
+                    c.set_point(if k == 0 { last } else { 0 }, uv);
+                }
+                self.editor.set_loops(&loops, Some(&format!("drag trim {li} {ci} {k}")));
+            }
+        }
+        if out.drag_ended {
+            self.editor.end_coalesce();
+        }
+    }
+
+    /// The control net of the document (`nu`, `nv`, Euclidean points) when it is consistent.
+    fn net(&self) -> Option<(usize, usize, Vec<[f64; 3]>)> {
+        let raw = self.editor.raw();
+        let (nu, nv) = (raw.nu?, raw.nv?);
+        if !(nu >= 1.0 && nv >= 1.0 && nu.fract() == 0.0 && nv.fract() == 0.0 && nu * nv <= 1.0e6) {
+            return None;
+        }
+        let (nu, nv) = (nu as usize, nv as usize);
+        let pts: Option<Vec<[f64; 3]>> = (0..nu * nv).map(|k| self.editor.point(k).map(|p| [p[0], p[1], p[2]])).collect();
+        pts.map(|p| (nu, nv, p))
+    }
+
+    /// Settings with the current document, for storage.
+    #[must_use]
+    pub fn settings_to_save(&self) -> Settings {
+        Settings { patch_json: self.editor.to_json(), ..self.settings.clone() }
+    }
+
+    /// The state published to `window.__nurbsEditor` each frame (for tests and automation).
+    #[must_use]
+    pub fn state_json(&self) -> String {
+        let r = |rect: &Rect| [rect.left(), rect.top(), rect.width(), rect.height()];
+        let rects: serde_json::Map<String, serde_json::Value> = self.rects.iter().map(|(k, v)| (k.clone(), serde_json::json!(r(v)))).collect();
+        let report = self.editor.report();
+        let loops = self.editor.loops().unwrap_or_default();
+        let points: Vec<[f64; 4]> = (0..self.editor.point_count()).filter_map(|k| self.editor.point(k)).collect();
+        serde_json::json!({
+            "ready": self.editor.patch().is_some() && self.frame > 1,
+            "frame": self.frame,
+            "valid": self.editor.is_valid(),
+            "errors": report.errors.iter().map(|e| serde_json::json!({"attribute": e.attribute, "index": e.index, "message": e.message()})).collect::<Vec<_>>(),
+            "warnings": report.warnings.iter().map(|w| serde_json::json!({"attribute": w.attribute, "index": w.index, "message": w.message()})).collect::<Vec<_>>(),
+            "triangles": self.mesh.triangle_count(),
+            "vertices": self.mesh.positions.len(),
+            "maxDeviation": self.mesh.max_deviation,
+            "tolerance": self.tolerance(),
+            "toleranceRel": self.settings.tolerance_rel,
+            "remeshMs": self.mesh.ms,
+            "frameMs": self.frame_ms,
+            "senses": loops.iter().map(|l| l.sense).collect::<Vec<_>>(),
+            "points": points,
+            "revision": self.editor.revision(),
+            "canUndo": self.editor.can_undo(),
+            "canRedo": self.editor.can_redo(),
+            "selection": self.editor.selection.as_ref().map(|s| serde_json::json!({"attribute": s.attribute, "index": s.index})),
+            "status": self.status,
+            "rects": rects,
+            "handles3d": self.handles3d.iter().map(|(k, p)| serde_json::json!([k, p.x, p.y])).collect::<Vec<_>>(),
+            "trimHandles": self.trim_handles.iter().map(|(l, c, k, p)| serde_json::json!([l, c, k, p.x, p.y])).collect::<Vec<_>>(),
+        })
+        .to_string()
+    }
+}

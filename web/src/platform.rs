@@ -1,0 +1,126 @@
+//! The browser side: opening a file through a hidden `<input type=file>`, downloads through a
+//! Blob and an anchor click, and publishing the app's state to `window.__nurbsEditor` for tests.
+//! Natively these do nothing (the native build exists for the headless tests).
+
+#[cfg(target_arch = "wasm32")]
+mod imp {
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    use wasm_bindgen::prelude::*;
+    use wasm_bindgen::JsCast;
+
+    thread_local! {
+        static OPENED: Rc<RefCell<Vec<(String, String)>>> = Rc::new(RefCell::new(Vec::new()));
+    }
+
+    /// Shows the browser's file picker; the chosen file arrives through [`take_opened`].
+    pub fn open_file_dialog(ctx: &egui::Context) {
+        let Some(doc) = web_sys::window().and_then(|w| w.document()) else { return };
+        let Ok(el) = doc.create_element("input") else { return };
+        let Ok(input) = el.dyn_into::<web_sys::HtmlInputElement>() else { return };
+        input.set_type("file");
+        input.set_accept(".json,application/json");
+        let _ = input.style().set_property("display", "none");
+        if let Some(body) = doc.body() {
+            let _ = body.append_child(&input);
+        }
+        let ctx = ctx.clone();
+        let inp = input.clone();
+        let onchange = Closure::<dyn FnMut()>::new(move || {
+            let Some(file) = inp.files().and_then(|f| f.get(0)) else { return };
+            let name = file.name();
+            let ctx = ctx.clone();
+            let promise = file.text();
+            wasm_bindgen_futures::spawn_local(async move {
+                if let Ok(text) = wasm_bindgen_futures::JsFuture::from(promise).await {
+                    if let Some(text) = text.as_string() {
+                        OPENED.with(|o| o.borrow_mut().push((name, text)));
+                        ctx.request_repaint();
+                    }
+                }
+            });
+            inp.remove();
+        });
+        input.set_onchange(Some(onchange.as_ref().unchecked_ref()));
+        onchange.forget();
+        input.click();
+    }
+
+    /// Reads files dropped on the page; their text arrives through [`take_opened`].
+    pub fn read_dropped(ctx: &egui::Context, files: Vec<egui::DroppedFileHandle>) {
+        for f in files {
+            let ctx = ctx.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let name = f.path().display().to_string();
+                if let Ok(bytes) = f.bytes_async().await {
+                    let text = String::from_utf8_lossy(&bytes).into_owned();
+                    OPENED.with(|o| o.borrow_mut().push((name, text)));
+                    ctx.request_repaint();
+                }
+            });
+        }
+    }
+
+    /// Files opened since the last call: (name, text).
+    pub fn take_opened() -> Vec<(String, String)> {
+        OPENED.with(|o| std::mem::take(&mut *o.borrow_mut()))
+    }
+
+    /// Offers `bytes` as a download named `name`.
+    pub fn download(name: &str, mime: &str, bytes: &[u8]) {
+        let Some(doc) = web_sys::window().and_then(|w| w.document()) else { return };
+        let arr = js_sys::Uint8Array::from(bytes);
+        let parts = js_sys::Array::of1(&arr);
+        let opts = web_sys::BlobPropertyBag::new();
+        opts.set_type(mime);
+        let Ok(blob) = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts) else { return };
+        let Ok(url) = web_sys::Url::create_object_url_with_blob(&blob) else { return };
+        if let Ok(a) = doc.create_element("a").map(|e| e.unchecked_into::<web_sys::HtmlAnchorElement>()) {
+            a.set_href(&url);
+            a.set_download(name);
+            if let Some(body) = doc.body() {
+                let _ = body.append_child(&a);
+            }
+            a.click();
+            a.remove();
+        }
+        let _ = web_sys::Url::revoke_object_url(&url);
+    }
+
+    /// Writes the app's state (JSON text) to `window.__nurbsEditor`.
+    pub fn publish(json: &str) {
+        let Some(w) = web_sys::window() else { return };
+        if let Ok(v) = js_sys::JSON::parse(json) {
+            let _ = js_sys::Reflect::set(&w, &JsValue::from_str("__nurbsEditor"), &v);
+        }
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod imp {
+    /// Native: no file picker (the tests load text directly).
+    pub fn open_file_dialog(_ctx: &egui::Context) {}
+    /// Native: dropped files are read at once.
+    pub fn read_dropped(_ctx: &egui::Context, files: Vec<egui::DroppedFileHandle>) {
+        for f in files {
+            if let Ok(bytes) = f.bytes() {
+                let name = f.path().display().to_string();
+                OPENED.with(|o| o.borrow_mut().push((name, String::from_utf8_lossy(&bytes).into_owned())));
+            }
+        }
+    }
+    thread_local! {
+        static OPENED: std::cell::RefCell<Vec<(String, String)>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    /// Native: files dropped since the last call.
+    pub fn take_opened() -> Vec<(String, String)> {
+        OPENED.with(|o| std::mem::take(&mut *o.borrow_mut()))
+    }
+    /// Native: downloads are dropped.
+    pub fn download(_name: &str, _mime: &str, _bytes: &[u8]) {}
+    /// Native: nothing to publish to.
+    pub fn publish(_json: &str) {}
+}
+
+pub use imp::*;

@@ -1,0 +1,44 @@
+//! The browser entry: eframe's `WebRunner` on the page's canvas, with persistence.
+
+use wasm_bindgen::prelude::*;
+
+use crate::app::{EditorApp, Settings};
+
+struct WebApp(EditorApp);
+
+impl eframe::App for WebApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.0.ui(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.0.settings_to_save());
+    }
+
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(2)
+    }
+}
+
+/// Starts the editor on `canvas` (called from `index.html`).
+///
+/// # Errors
+/// When eframe cannot start (no WebGL2).
+#[wasm_bindgen]
+pub async fn start(canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+    console_error_panic_hook::set_once();
+    let options = eframe::WebOptions { depth_buffer: 24, ..eframe::WebOptions::default() };
+    eframe::WebRunner::new()
+        .start(
+            canvas,
+            options,
+            Box::new(|cc| {
+                let settings: Settings = cc
+                    .storage
+                    .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+                    .unwrap_or_default();
+                Ok(Box::new(WebApp(EditorApp::new(settings))))
+            }),
+        )
+        .await
+}
