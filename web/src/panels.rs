@@ -262,7 +262,7 @@ fn trims_ui(ui: &mut Ui, app: &mut EditorApp) {
                 lp.sense = 1 - lp.sense.min(1);
                 changed = true;
             }
-            let r = ui.small_button("🗑").on_hover_text("delete this loop");
+            let r = ui.small_button("✖").on_hover_text("delete this loop");
             app.rects.insert(format!("delete_loop_{li}"), r.rect);
             if r.clicked() {
                 delete = Some(li);

@@ -112,7 +112,10 @@ fn weight_edit_makes_pw_and_is_rational() {
     assert!(e.raw().p.is_none() && e.raw().pw.is_some());
     // Homogeneous storage (D3): x*w at index 4*14.
     assert!((e.raw().pw.as_ref().unwrap()[4 * 14] - 3.0 * p[0]).abs() < 1e-12);
-    assert_eq!(e.point(14).unwrap(), [p[0], p[1], p[2], 3.0]);
+    let back = e.point(14).unwrap();
+    for (a, b) in back.iter().zip([p[0], p[1], p[2], 3.0]) {
+        assert!((a - b).abs() < 1e-12, "{back:?}");
+    }
     // A heavier weight pulls the surface toward that control point.
     let s_old = q.surface();
     let s_new = e.patch().unwrap().surface();
