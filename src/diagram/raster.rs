@@ -1,0 +1,276 @@
+//! The tiny-skia backend: draws a [`Scene`] into a [`Pixmap`]. The v axis flip lives in
+//! [`Viewport::to_pixel`]; everything here is in pixels (f64 converted to f32 at the last step).
+
+use glam::DVec2;
+use tiny_skia::{
+    Color, FillRule, LineCap, LineJoin, Mask, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform,
+};
+
+use super::scene::{Anchor, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch, Viewport};
+use super::{text, DiagramError, MAX_SIZE};
+
+/// Pixel coordinates are clamped to this magnitude before conversion to f32.
+const COORD_LIMIT: f64 = 1.0e6;
+/// How far (pixels) clipped items may reach beyond the drawing rectangle, so strokes on its edge
+/// are not cut in half.
+const CLIP_SLACK: f64 = 8.0;
+
+fn pt(p: DVec2) -> (f32, f32) {
+    (p.x.clamp(-COORD_LIMIT, COORD_LIMIT) as f32, p.y.clamp(-COORD_LIMIT, COORD_LIMIT) as f32)
+}
+
+fn paint(c: Rgba) -> Paint<'static> {
+    let mut p = Paint::default();
+    p.set_color_rgba8(c.r, c.g, c.b, c.a);
+    p.anti_alias = true;
+    p
+}
+
+fn stroke(l: &LineStyle) -> Stroke {
+    Stroke {
+        width: l.width.max(0.0),
+        line_cap: if l.dash.is_some() { LineCap::Butt } else { LineCap::Round },
+        line_join: LineJoin::Round,
+        dash: l.dash.and_then(|[a, b]| StrokeDash::new(vec![a.max(0.1), b.max(0.1)], 0.0)),
+        ..Stroke::default()
+    }
+}
+
+/// Snaps an axis-aligned line coordinate so a line of `width` pixels lands on whole pixels.
+fn snap(c: f64, width: f32) -> f64 {
+    if (width.round() as i64) % 2 == 1 {
+        c.floor() + 0.5
+    } else {
+        c.round()
+    }
+}
+
+struct Canvas<'a> {
+    pixmap: &'a mut Pixmap,
+    clip: Option<Mask>,
+}
+
+impl Canvas<'_> {
+    fn fill(&mut self, path: &Path, c: Rgba, clip: bool) {
+        let mask = if clip { self.clip.as_ref() } else { None };
+        self.pixmap.fill_path(path, &paint(c), FillRule::Winding, Transform::identity(), mask);
+    }
+    fn stroke(&mut self, path: &Path, l: &LineStyle, clip: bool) {
+        if l.width <= 0.0 || l.color.a == 0 {
+            return;
+        }
+        let mask = if clip { self.clip.as_ref() } else { None };
+        self.pixmap.stroke_path(path, &paint(l.color), &stroke(l), Transform::identity(), mask);
+    }
+}
+
+fn polyline(points: impl IntoIterator<Item = DVec2>, closed: bool) -> Option<Path> {
+    let mut pb = PathBuilder::new();
+    for (i, p) in points.into_iter().enumerate() {
+        let (x, y) = pt(p);
+        if i == 0 {
+            pb.move_to(x, y);
+        } else {
+            pb.line_to(x, y);
+        }
+    }
+    if closed {
+        pb.close();
+    }
+    pb.finish()
+}
+
+fn arrow_path(tip: DVec2, dir: DVec2, size: f64) -> Option<Path> {
+    let d = dir.try_normalize()?;
+    let n = DVec2::new(-d.y, d.x);
+    let base = tip - d * size;
+    polyline([tip, base + n * (0.42 * size), base + d * (0.25 * size), base - n * (0.42 * size)], true)
+}
+
+fn marker_path(at: DVec2, kind: MarkerKind, r: f64) -> Option<Path> {
+    let (x, y) = pt(at);
+    let r32 = r as f32;
+    match kind {
+        MarkerKind::Circle => PathBuilder::from_circle(x, y, r32),
+        MarkerKind::Square => Rect::from_xywh(x - r32, y - r32, 2.0 * r32, 2.0 * r32).map(PathBuilder::from_rect),
+        MarkerKind::Cross => {
+            let mut pb = PathBuilder::new();
+            pb.move_to(x - r32, y - r32);
+            pb.line_to(x + r32, y + r32);
+            pb.move_to(x - r32, y + r32);
+            pb.line_to(x + r32, y - r32);
+            pb.finish()
+        }
+    }
+}
+
+fn draw_shape(cv: &mut Canvas<'_>, vp: &Viewport, shape: &Shape, clip: bool) {
+    let px = |p: DVec2| vp.to_pixel(p);
+    match shape {
+        Shape::Triangles { triangles, color } => {
+            let mut pb = PathBuilder::new();
+            for t in triangles {
+                let [a, b, c] = t.map(|q| pt(px(q)));
+                pb.move_to(a.0, a.1);
+                pb.line_to(b.0, b.1);
+                pb.line_to(c.0, c.1);
+                pb.close();
+            }
+            if let Some(path) = pb.finish() {
+                cv.fill(&path, *color, clip);
+            }
+        }
+        Shape::Rect { min, max, fill, line } => {
+            let (a, b) = (px(*min), px(*max));
+            if let Some(c) = fill {
+                let (l, t) = pt(DVec2::new(a.x, b.y));
+                let (r, bo) = pt(DVec2::new(b.x, a.y));
+                if let Some(rect) = Rect::from_ltrb(l, t, r, bo) {
+                    cv.fill(&PathBuilder::from_rect(rect), *c, clip);
+                }
+            }
+            if let Some(ls) = line {
+                let (l, r) = (snap(a.x, ls.width), snap(b.x, ls.width));
+                let (t, bo) = (snap(b.y, ls.width), snap(a.y, ls.width));
+                let corners = [DVec2::new(l, t), DVec2::new(r, t), DVec2::new(r, bo), DVec2::new(l, bo)];
+                if let Some(path) = polyline(corners, true) {
+                    cv.stroke(&path, ls, clip);
+                }
+            }
+        }
+        Shape::Polyline { points, closed, line } => {
+            if let Some(path) = polyline(points.iter().map(|&q| px(q)), *closed) {
+                cv.stroke(&path, line, clip);
+            }
+        }
+        Shape::Segments { segments, line } => {
+            let mut pb = PathBuilder::new();
+            for [a, b] in segments {
+                let (mut a, mut b) = (px(*a), px(*b));
+                if a.x == b.x {
+                    a.x = snap(a.x, line.width);
+                    b.x = a.x;
+                } else if a.y == b.y {
+                    a.y = snap(a.y, line.width);
+                    b.y = a.y;
+                }
+                let (a, b) = (pt(a), pt(b));
+                pb.move_to(a.0, a.1);
+                pb.line_to(b.0, b.1);
+            }
+            if let Some(path) = pb.finish() {
+                cv.stroke(&path, line, clip);
+            }
+        }
+        Shape::Marker { at, kind, radius, fill, line } => {
+            if let Some(path) = marker_path(px(*at), *kind, f64::from(*radius)) {
+                if let (Some(c), true) = (fill, *kind != MarkerKind::Cross) {
+                    cv.fill(&path, *c, clip);
+                }
+                if let Some(ls) = line {
+                    cv.stroke(&path, ls, clip);
+                }
+            }
+        }
+        Shape::Arrow { at, direction, size, color } => {
+            if let Some(path) = arrow_path(px(*at), vp.dir_to_pixel(*direction), f64::from(*size)) {
+                cv.fill(&path, *color, clip);
+                cv.stroke(&path, &LineStyle::solid(Rgba::hex(0xffffff).with_alpha(200), 0.8), clip);
+            }
+        }
+        Shape::Label { at, offset, anchor, text: t, size, bold, color } => {
+            let p = px(*at) + DVec2::new(f64::from(offset[0]), f64::from(offset[1]));
+            if p.is_finite() && p.x.abs() < COORD_LIMIT && p.y.abs() < COORD_LIMIT {
+                text::draw(cv.pixmap, t, p.x as f32, p.y as f32, *anchor, *size, *bold, *color);
+            }
+        }
+    }
+}
+
+fn draw_legend(cv: &mut Canvas<'_>, scene: &Scene) {
+    let f = scene.font_size;
+    let row_h = scene.legend_row_height;
+    for (r, row) in scene.legend_rows.iter().enumerate() {
+        let cy = scene.legend_origin[1] + (r as f32 + 0.5) * row_h;
+        for &(i, x) in row {
+            let Some(e) = scene.legend.get(i) else { continue };
+            let (sw, sh) = (1.6 * f, 0.9 * f);
+            let c = DVec2::new(f64::from(x + 0.5 * sw), f64::from(cy));
+            match e.swatch {
+                Swatch::Fill(col) | Swatch::OutlinedFill(col, _) => {
+                    if let Some(rect) = Rect::from_xywh(x, cy - 0.5 * sh, sw, sh) {
+                        let path = PathBuilder::from_rect(rect);
+                        cv.fill(&path, col, false);
+                        if let Swatch::OutlinedFill(_, ls) = e.swatch {
+                            // Snap the outline to pixel centres so it is crisp.
+                            let (l, t) = (snap(f64::from(x), 1.0), snap(f64::from(cy - 0.5 * sh), 1.0));
+                            let (rr, b) = (snap(f64::from(x + sw), 1.0), snap(f64::from(cy + 0.5 * sh), 1.0));
+                            let corners = [DVec2::new(l, t), DVec2::new(rr, t), DVec2::new(rr, b), DVec2::new(l, b)];
+                            if let Some(p) = polyline(corners, true) {
+                                cv.stroke(&p, &ls, false);
+                            }
+                        }
+                    }
+                }
+                Swatch::Line(ls) => {
+                    let half = f64::from(0.5 * sw);
+                    if let Some(p) = polyline([c - DVec2::new(half, 0.0), c + DVec2::new(half, 0.0)], false) {
+                        cv.stroke(&p, &ls, false);
+                    }
+                }
+                Swatch::Arrow(col) => {
+                    let half = f64::from(0.5 * sw);
+                    if let Some(p) = polyline([c - DVec2::new(half, 0.0), c + DVec2::new(half, 0.0)], false) {
+                        cv.stroke(&p, &LineStyle::solid(col, 1.5), false);
+                    }
+                    if let Some(p) = arrow_path(c + DVec2::new(half, 0.0), DVec2::X, 0.75 * f64::from(f)) {
+                        cv.fill(&p, col, false);
+                    }
+                }
+                Swatch::Marker(kind, col) => {
+                    if let Some(p) = marker_path(c, kind, f64::from(0.32 * f)) {
+                        if kind == MarkerKind::Square {
+                            cv.fill(&p, Rgba::hex(0xffffff), false);
+                            cv.stroke(&p, &LineStyle::solid(col, 1.2), false);
+                        } else if kind == MarkerKind::Cross {
+                            cv.stroke(&p, &LineStyle::solid(col, 2.0), false);
+                        } else {
+                            cv.fill(&p, col, false);
+                        }
+                    }
+                }
+            }
+            text::draw(cv.pixmap, &e.text, x + sw + 0.4 * f, cy, Anchor::MiddleLeft, f, false, scene.text_color);
+        }
+    }
+}
+
+/// Draws `scene` into a new pixmap of the viewport's size.
+pub(crate) fn render(scene: &Scene) -> Result<Pixmap, DiagramError> {
+    let vp = &scene.viewport;
+    let bad = || DiagramError::BadSize { width: vp.width, height: vp.height, limit: MAX_SIZE };
+    if vp.width == 0 || vp.height == 0 || vp.width > MAX_SIZE || vp.height > MAX_SIZE {
+        return Err(bad());
+    }
+    let mut pixmap = Pixmap::new(vp.width, vp.height).ok_or_else(bad)?;
+    let bg = scene.background;
+    pixmap.fill(Color::from_rgba8(bg.r, bg.g, bg.b, bg.a));
+    let [l, t, r, b] = vp.drawing_rect();
+    let clip = Rect::from_ltrb(
+        (l - CLIP_SLACK).max(0.0) as f32,
+        (t - CLIP_SLACK).max(0.0) as f32,
+        (r + CLIP_SLACK).min(f64::from(vp.width)) as f32,
+        (b + CLIP_SLACK).min(f64::from(vp.height)) as f32,
+    )
+    .and_then(|rect| {
+        let mut m = Mask::new(vp.width, vp.height)?;
+        m.fill_path(&PathBuilder::from_rect(rect), FillRule::Winding, false, Transform::identity());
+        Some(m)
+    });
+    let mut cv = Canvas { pixmap: &mut pixmap, clip };
+    for item in &scene.items {
+        draw_shape(&mut cv, vp, &item.shape, item.clip);
+    }
+    draw_legend(&mut cv, scene);
+    Ok(pixmap)
+}
