@@ -30,12 +30,23 @@ fn pixel(p: &Pixmap, x: u32, y: u32) -> Rgba {
     Rgba { r: c.red(), g: c.green(), b: c.blue(), a: c.alpha() }
 }
 
-/// The colour at (u, v) of a diagram drawn with `options`.
-fn color_at(patch: &Patch, options: &DiagramOptions, uv: (f64, f64)) -> Rgba {
-    let scene = build_scene(patch, options).expect("scene");
-    let pix = render_diagram(patch, options).expect("render");
-    let (x, y) = scene.viewport.pixel_of(DVec2::new(uv.0, uv.1)).expect("inside image");
-    pixel(&pix, x, y)
+/// A drawn diagram and its scene, to look up colours at (u, v).
+struct Drawn {
+    scene: nurbs_patch::diagram::Scene,
+    pix: Pixmap,
+}
+
+impl Drawn {
+    fn new(patch: &Patch, options: &DiagramOptions) -> Drawn {
+        let scene = build_scene(patch, options).expect("scene");
+        let pix = nurbs_patch::diagram::render_scene(&scene).expect("render");
+        Drawn { scene, pix }
+    }
+    /// The colour of the pixel containing (u, v).
+    fn at(&self, uv: (f64, f64)) -> Rgba {
+        let (x, y) = self.scene.viewport.pixel_of(DVec2::new(uv.0, uv.1)).expect("inside image");
+        pixel(&self.pix, x, y)
+    }
 }
 
 const KEPT: Rgba = Palette::DEFAULT.kept;
@@ -46,31 +57,30 @@ const HOLE: Rgba = Palette::DEFAULT.hole_loop;
 fn hole_centre_is_removed_and_kept_points_are_filled() {
     // trimmed-bicubic: a sense-0 quadrilateral near the range boundary and a sense-1 circle of
     // radius 0.2 around (0.5, 0.5).
-    let patch = example("trimmed-bicubic");
-    let o = DiagramOptions::DEFAULT;
-    assert_eq!(color_at(&patch, &o, (0.5, 0.5)), REMOVED, "centre of the hole");
-    assert_eq!(color_at(&patch, &o, (0.5, 0.62)), REMOVED, "inside the hole");
+    let d = Drawn::new(&example("trimmed-bicubic"), &DiagramOptions::DEFAULT);
+    assert_eq!(d.at((0.5, 0.5)), REMOVED, "centre of the hole");
+    assert_eq!(d.at((0.5, 0.62)), REMOVED, "inside the hole");
     for uv in [(0.2, 0.5), (0.5, 0.2), (0.8, 0.75), (0.25, 0.85)] {
-        assert_eq!(color_at(&patch, &o, uv), KEPT, "kept point {uv:?}");
+        assert_eq!(d.at(uv), KEPT, "kept point {uv:?}");
     }
     // Outside the sense-0 loop (between it and the range boundary) is removed.
-    assert_eq!(color_at(&patch, &o, (0.5, 0.02)), REMOVED);
+    assert_eq!(d.at((0.5, 0.02)), REMOVED);
 }
 
 #[test]
 fn v_axis_points_up() {
     // loops-beyond-range has a rectangular hole [0.2, 0.5] x [0.6, 0.95] near the top.
     let patch = example("loops-beyond-range");
-    let o = DiagramOptions::DEFAULT;
-    let scene = build_scene(&patch, &o).expect("scene");
+    let d = Drawn::new(&patch, &DiagramOptions::DEFAULT);
+    let scene = &d.scene;
     let top = scene.viewport.to_pixel(DVec2::new(0.35, 0.7));
     let bottom = scene.viewport.to_pixel(DVec2::new(0.35, 0.1));
     assert!(top.y < bottom.y, "larger v must be higher in the image");
-    assert_eq!(color_at(&patch, &o, (0.35, 0.7)), REMOVED);
-    assert_eq!(color_at(&patch, &o, (0.35, 0.1)), KEPT);
+    assert_eq!(d.at((0.35, 0.7)), REMOVED);
+    assert_eq!(d.at((0.35, 0.1)), KEPT);
     // Inside the knot extent but outside the active range [0.1, 0.9] x [0, 0.8].
-    assert_eq!(color_at(&patch, &o, (0.05, 0.4)), Palette::DEFAULT.outside_range);
-    assert_eq!(color_at(&patch, &o, (0.5, 0.9)), Palette::DEFAULT.outside_range);
+    assert_eq!(d.at((0.05, 0.4)), Palette::DEFAULT.outside_range);
+    assert_eq!(d.at((0.7, 0.9)), Palette::DEFAULT.outside_range);
 }
 
 #[test]
@@ -100,9 +110,7 @@ fn mapping_of_a_clamped_patch_is_the_active_range_centred_in_the_plot() {
 fn pixels_on_an_exact_circle_trim_have_the_loop_colour() {
     // The hole of trimmed-bicubic is an exact rational circle: centre (0.5, 0.5), radius 0.2.
     let patch = example("trimmed-bicubic");
-    let o = DiagramOptions::DEFAULT;
-    let scene = build_scene(&patch, &o).expect("scene");
-    let pix = render_diagram(&patch, &o).expect("render");
+    let Drawn { scene, pix } = Drawn::new(&patch, &DiagramOptions::DEFAULT);
     // Arrowheads and the start marker have white outlines: skip samples near them.
     let decorations: Vec<DVec2> = scene
         .items
@@ -133,6 +141,7 @@ fn kept_area_in_pixels(patch: &Patch, size: u32) -> f64 {
     let mut pal = Palette::DEFAULT.with_kept(Rgba::rgb(0, 0, 0)).with_removed(Rgba::rgb(255, 255, 255));
     pal.outside_range = Rgba::rgb(255, 255, 255);
     pal.range = Rgba::rgb(255, 255, 255).with_alpha(0);
+    pal.knot = Rgba::rgb(255, 255, 255).with_alpha(0);
     let o = DiagramOptions::DEFAULT.with_size(size, size).with_layers(Layers::FILL_ONLY).with_palette(pal);
     let scene = build_scene(patch, &o).expect("scene");
     let pix = render_diagram(patch, &o).expect("render");
@@ -187,12 +196,11 @@ fn kept_area_matches_closed_forms() {
 fn crossing_keep_and_hole_follows_d6() {
     // A sense-0 square [0.1, 0.65]² crossed by a sense-1 circle of the same depth: outside every
     // loop is removed (a depth-0 loop has sense 0); inside both, removal wins.
-    let patch = example("crossing-keep-and-hole");
-    let o = DiagramOptions::DEFAULT;
-    assert_eq!(color_at(&patch, &o, (0.3, 0.3)), KEPT, "inside the square only");
-    assert_eq!(color_at(&patch, &o, (0.6, 0.6)), REMOVED, "inside both");
-    assert_eq!(color_at(&patch, &o, (0.8, 0.8)), REMOVED, "inside the circle only");
-    assert_eq!(color_at(&patch, &o, (0.9, 0.1)), REMOVED, "outside both");
+    let d = Drawn::new(&example("crossing-keep-and-hole"), &DiagramOptions::DEFAULT);
+    assert_eq!(d.at((0.3, 0.3)), KEPT, "inside the square only");
+    assert_eq!(d.at((0.6, 0.6)), REMOVED, "inside both");
+    assert_eq!(d.at((0.8, 0.8)), REMOVED, "inside the circle only");
+    assert_eq!(d.at((0.9, 0.1)), REMOVED, "outside both");
 }
 
 #[test]
@@ -248,13 +256,15 @@ fn every_example_draws_with_every_layer_and_size() {
     for path in files {
         let text = std::fs::read_to_string(&path).expect("read");
         let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
+        let patch = Patch::from_json(&text).ok();
         for o in &variants {
-            let pix = render_raw_diagram(&raw, o).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            assert_eq!((pix.width(), pix.height()), (o.width, o.height));
-            if let Ok(patch) = Patch::from_json(&text) {
-                let png = render_png(&patch, o).expect("png");
+            if let Some(patch) = &patch {
+                let png = render_png(patch, o).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 let back = Pixmap::decode_png(&png).expect("decodes");
-                assert_eq!(back.width(), o.width);
+                assert_eq!((back.width(), back.height()), (o.width, o.height));
+            } else {
+                let pix = render_raw_diagram(&raw, o).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                assert_eq!((pix.width(), pix.height()), (o.width, o.height));
             }
         }
     }
@@ -333,12 +343,13 @@ fn golden_images() {
 fn scene_geometry_is_finite() {
     for path in example_files() {
         let Ok(patch) = Patch::from_json(&std::fs::read_to_string(&path).expect("read")) else { continue };
-        let o = DiagramOptions::DEFAULT.with_layers(Layers::DEFAULT.with_mesh(true).with_control(true));
+        let o = DiagramOptions::DEFAULT.with_size(300, 300).with_layers(Layers::DEFAULT.with_mesh(true).with_control(true));
         let scene = build_scene(&patch, &o).expect("scene");
         let ok = |p: &DVec2| p.is_finite();
         for item in &scene.items {
             let fine = match &item.shape {
                 Shape::Triangles { triangles, .. } => triangles.iter().flatten().all(ok),
+                Shape::Region { .. } => true,
                 Shape::Rect { min, max, .. } => ok(min) && ok(max),
                 Shape::Polyline { points, .. } => points.iter().all(ok),
                 Shape::Segments { segments, .. } => segments.iter().flatten().all(ok),

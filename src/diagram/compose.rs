@@ -2,10 +2,13 @@
 
 use glam::DVec2;
 
-use super::fill::{self, KeptFill};
-use super::scene::{Anchor, Layer, LegendEntry, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch, Viewport};
-use super::{text, Aspect, DiagramOptions};
+use std::sync::Arc;
+
+use super::fill;
+use super::scene::{Anchor, Layer, LegendEntry, LineStyle, MarkerKind, RegionFill, Rgba, Scene, Shape, Swatch, Viewport};
+use super::{text, Aspect, DiagramOptions, FillSource};
 use crate::model::{Interval, Patch, Sense, TrimCurve};
+use crate::trim::TrimRegion;
 
 /// Chord tolerance of the drawn trim curves, in pixels.
 const CURVE_TOLERANCE_PX: f64 = 0.15;
@@ -332,6 +335,7 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
         legend_row_height: row_h,
         legend_rows: rows,
         notes: Vec::new(),
+        fill_tolerance: None,
     };
     for (i, line) in header_lines.iter().enumerate() {
         let at = vp.to_uv(DVec2::new(m, m + i as f64 * f64::from(row_h)));
@@ -356,21 +360,34 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
         });
     }
     scene.push(Layer::Fill, true, Shape::Rect { min: range_lo, max: range_hi, fill: Some(p.removed), line: None });
-    let mut kept = None;
     if let Some(patch) = input.patch {
-        if o.layers.fill || o.layers.mesh {
-            match fill::kept_fill(patch, o.tolerance, &vp) {
+        let tol = o.tolerance.unwrap_or_else(|| fill::auto_tolerance(patch, &vp));
+        let mesh_needed = o.layers.mesh || (o.layers.fill && o.fill_source == FillSource::Mesh);
+        let mut kept = None;
+        if mesh_needed {
+            match fill::kept_fill(patch, tol) {
                 Ok(k) => kept = Some(k),
                 Err(note) => scene.notes.push(note),
             }
         }
-    }
-    if let Some(KeptFill { triangles, edges, .. }) = &kept {
-        if o.layers.fill && !triangles.is_empty() {
-            scene.push(Layer::Fill, true, Shape::Triangles { triangles: triangles.clone(), color: p.kept });
+        if o.layers.fill {
+            match (o.fill_source, &kept) {
+                (FillSource::Region, _) => {
+                    let region = Arc::new(TrimRegion::new(patch, tol));
+                    scene.fill_tolerance = Some(region.tolerance());
+                    scene.push(Layer::Fill, true, Shape::Region { region: RegionFill(region), color: p.kept });
+                }
+                (FillSource::Mesh, Some(k)) => {
+                    scene.fill_tolerance = Some(k.tolerance);
+                    scene.push(Layer::Fill, true, Shape::Triangles { triangles: k.triangles.clone(), color: p.kept });
+                }
+                (FillSource::Mesh, None) => {}
+            }
         }
-        if o.layers.mesh && !edges.is_empty() {
-            scene.push(Layer::Mesh, true, Shape::Segments { segments: edges.clone(), line: LineStyle::solid(p.mesh, 0.75) });
+        if let (true, Some(k)) = (o.layers.mesh, &kept) {
+            if !k.edges.is_empty() {
+                scene.push(Layer::Mesh, true, Shape::Segments { segments: k.edges.clone(), line: LineStyle::solid(p.mesh, 0.75) });
+            }
         }
     }
 

@@ -1,6 +1,7 @@
-//! The kept-region fill: the uv triangles of the mesh that [`crate::tessellate::tessellate`]
-//! makes, so the diagram shows exactly what the mesh covers (the same D6 classification,
-//! [`crate::trim::TrimRegion`], is never re-implemented here).
+//! The mesh side of the diagram: the uv triangles of the mesh that
+//! [`crate::tessellate::tessellate`] makes (for [`super::FillSource::Mesh`] and the wireframe),
+//! and the automatic tolerance. The D6 classification itself, [`crate::trim::TrimRegion`], is
+//! never re-implemented here.
 
 use std::collections::HashSet;
 
@@ -40,8 +41,8 @@ pub(crate) fn auto_tolerance(patch: &Patch, vp: &Viewport) -> f64 {
 }
 
 /// Tessellates `patch` and returns its uv triangles; `Err` carries a note for the caller.
-pub(crate) fn kept_fill(patch: &Patch, tolerance: Option<f64>, vp: &Viewport) -> Result<KeptFill, String> {
-    let mut tol = tolerance.unwrap_or_else(|| auto_tolerance(patch, vp));
+pub(crate) fn kept_fill(patch: &Patch, tolerance: f64) -> Result<KeptFill, String> {
+    let mut tol = tolerance;
     let mut attempt = 0;
     let mesh = loop {
         let opts = TessellateOptions::DEFAULT.with_tolerance(tol).with_max_triangles(MAX_DIAGRAM_TRIANGLES);

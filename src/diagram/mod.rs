@@ -9,9 +9,11 @@
 //! - the v axis points **up** (pixel y grows as v falls);
 //! - the full knot-vector extent (light grey, dashed outline) and the active range (dark outline);
 //! - knot lines along u and v, thicker for higher multiplicity;
-//! - the **kept region**, filled flat with [`Palette::kept`]: the uv triangles of the mesh that
-//!   [`crate::tessellate::tessellate`] makes, so the picture agrees with the mesh; the removed
-//!   part of the active range is filled flat with [`Palette::removed`];
+//! - the **kept region**, filled flat with [`Palette::kept`], from the crate's one D6
+//!   classification, [`crate::trim::TrimRegion::contains`], which the tessellator also uses
+//!   ([`FillSource::Region`], the default), or from the uv triangles of the mesh
+//!   ([`FillSource::Mesh`]); the removed part of the active range is filled flat with
+//!   [`Palette::removed`];
 //! - every trim loop as its evaluated curve, coloured by sense ([`Palette::keep_loop`] for sense 0,
 //!   [`Palette::hole_loop`] for sense 1), with direction arrows, a start marker and its index;
 //! - optional layers ([`Layers`]): trim control polygons (dashed) and control points (radius
@@ -59,10 +61,11 @@ mod compose;
 mod fill;
 mod invalid;
 mod raster;
+mod region;
 pub mod scene;
 mod text;
 
-pub use scene::{Anchor, Item, Layer, LegendEntry, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch, Viewport};
+pub use scene::{Anchor, Item, Layer, LegendEntry, LineStyle, MarkerKind, RegionFill, Rgba, Scene, Shape, Swatch, Viewport};
 
 /// The largest allowed image width or height, in pixels (a web page must not exhaust memory:
 /// 8192² RGBA is 256 MiB).
@@ -109,6 +112,17 @@ impl fmt::Display for DiagramError {
 }
 
 impl std::error::Error for DiagramError {}
+
+/// Where the kept-region fill comes from. Both use the crate's one D6 classification.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FillSource {
+    /// [`crate::trim::TrimRegion::contains`] sampled per pixel (exact up to the loops'
+    /// flattening tolerance; no tessellation needed).
+    Region,
+    /// The uv triangles of the mesh [`crate::tessellate::tessellate`] makes (shows exactly what
+    /// the mesh covers).
+    Mesh,
+}
 
 /// How parameter units map to pixels along u and v.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -315,9 +329,13 @@ pub struct DiagramOptions {
     pub font_size: f32,
     /// How parameter units map to pixels. Default [`Aspect::Preserve`].
     pub aspect: Aspect,
-    /// The tessellation tolerance (model units, as in [`crate::tessellate`]) of the mesh whose
-    /// triangles fill the kept region. `None` (the default) picks a tolerance of about half a
-    /// pixel: half the control-point bounding-box diagonal divided by the plot size in pixels.
+    /// Where the kept-region fill comes from. Default [`FillSource::Region`]. (The mesh
+    /// wireframe layer always shows the mesh, so a difference between the two would show.)
+    pub fill_source: FillSource,
+    /// The tolerance (model units, as in [`crate::tessellate`] and [`crate::trim`]) of the
+    /// flattened loops of the fill and of the mesh. `None` (the default) picks about half a
+    /// pixel: half the control-point bounding-box diagonal divided by the plot's larger side in
+    /// pixels.
     pub tolerance: Option<f64>,
     /// Layers to draw. Default [`Layers::DEFAULT`].
     pub layers: Layers,
@@ -341,6 +359,7 @@ impl DiagramOptions {
         margin: Self::DEFAULT_MARGIN,
         font_size: Self::DEFAULT_FONT_SIZE,
         aspect: Aspect::Preserve,
+        fill_source: FillSource::Region,
         tolerance: None,
         layers: Layers::DEFAULT,
         palette: Palette::DEFAULT,
@@ -368,6 +387,12 @@ impl DiagramOptions {
     #[must_use]
     pub const fn with_aspect(mut self, aspect: Aspect) -> Self {
         self.aspect = aspect;
+        self
+    }
+    /// Sets [`fill_source`](Self::fill_source).
+    #[must_use]
+    pub const fn with_fill_source(mut self, source: FillSource) -> Self {
+        self.fill_source = source;
         self
     }
     /// Sets [`tolerance`](Self::tolerance).

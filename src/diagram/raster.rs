@@ -7,7 +7,7 @@ use tiny_skia::{
 };
 
 use super::scene::{Anchor, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch, Viewport};
-use super::{text, DiagramError, MAX_SIZE};
+use super::{region, text, DiagramError, MAX_SIZE};
 
 /// Pixel coordinates are clamped to this magnitude before conversion to f32.
 const COORD_LIMIT: f64 = 1.0e6;
@@ -120,6 +120,7 @@ fn draw_shape(cv: &mut Canvas<'_>, vp: &Viewport, shape: &Shape, clip: bool) {
                 cv.fill(&path, *color, clip);
             }
         }
+        Shape::Region { region, color } => region::fill_region(cv.pixmap, vp, region.region(), *color),
         Shape::Rect { min, max, fill, line } => {
             let (a, b) = (px(*min), px(*max));
             if let Some(c) = fill {

@@ -6,7 +6,11 @@
 //! own transform: all geometry is in parameter units, only widths, radii, sizes and label offsets
 //! are in pixels).
 
+use std::sync::Arc;
+
 use glam::DVec2;
+
+use crate::trim::TrimRegion;
 
 /// A colour with straight (not premultiplied) alpha.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -132,6 +136,16 @@ pub enum Shape {
         /// Fill colour.
         color: Rgba,
     },
+    /// The kept region as the crate's one classification, [`TrimRegion::contains`]: a backend
+    /// colours every pixel (or texel) whose (u, v) it contains. The raster backend samples each
+    /// pixel's centre, and 16 points in pixels that a loop or the range boundary crosses
+    /// (antialiasing); the fill is flat elsewhere.
+    Region {
+        /// The classification.
+        region: RegionFill,
+        /// Fill colour.
+        color: Rgba,
+    },
     /// An axis-aligned rectangle in (u, v).
     Rect {
         /// Lower-left corner (smallest u and v).
@@ -200,6 +214,24 @@ pub enum Shape {
         /// Colour.
         color: Rgba,
     },
+}
+
+/// A shared [`TrimRegion`] in a scene (cheap to clone; two are equal when they share the region).
+#[derive(Clone, Debug)]
+pub struct RegionFill(pub Arc<TrimRegion>);
+
+impl RegionFill {
+    /// The region.
+    #[must_use]
+    pub fn region(&self) -> &TrimRegion {
+        &self.0
+    }
+}
+
+impl PartialEq for RegionFill {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// The layer a scene item belongs to (drawn in this order).
@@ -351,6 +383,9 @@ pub struct Scene {
     pub legend_rows: Vec<Vec<(usize, f32)>>,
     /// Notes about the drawing (for example why the fill is missing), for the caller to show.
     pub notes: Vec<String>,
+    /// The tessellation tolerance (model units) of the mesh whose uv triangles fill the kept
+    /// region, when there is one.
+    pub fill_tolerance: Option<f64>,
 }
 
 impl Scene {

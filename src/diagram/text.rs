@@ -92,7 +92,7 @@ pub(crate) fn draw(pixmap: &mut Pixmap, text: &str, x: f32, y: f32, anchor: Anch
 }
 
 /// Source-over of a straight-alpha colour with coverage `a` (0..=255) onto a premultiplied pixel.
-fn blend(dst: PremultipliedColorU8, c: Rgba, a: u32) -> PremultipliedColorU8 {
+pub(crate) fn blend(dst: PremultipliedColorU8, c: Rgba, a: u32) -> PremultipliedColorU8 {
     let inv = 255 - a;
     let mix = |s: u8, d: u8| ((u32::from(s) * a + u32::from(d) * inv + 127) / 255) as u8;
     let out_a = ((255 * a + u32::from(dst.alpha()) * inv + 127) / 255) as u8;

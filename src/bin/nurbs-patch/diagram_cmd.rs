@@ -168,5 +168,8 @@ pub fn run(args: Args) -> ExitCode {
     }
     println!("wrote {} ({width}x{height})", args.output);
     println!("{}", mapping_line(&scene));
+    if let Some(t) = scene.fill_tolerance {
+        println!("kept region filled from the mesh's uv triangles (tolerance {t})");
+    }
     code
 }
