@@ -1,5 +1,7 @@
 //! Renders every bundled example patch (`examples/patches/*.json`) to `docs/<name>.png` (its trim
-//! diagram) and, for valid patches, `docs/<name>-mesh.png` (a flat-shaded picture of its mesh).
+//! diagram), `docs/<name>-uv-mesh.png` (the diagram with the mesh wireframe) and
+//! `docs/<name>-mesh.png` (a flat-shaded picture of its mesh), and every invalid example
+//! (`examples/invalid/*.json`) to `docs/invalid-<name>.png` with its problems marked.
 //!
 //! ```text
 //! cargo run --release --example render_examples            # all examples
@@ -24,13 +26,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let only: Vec<String> = std::env::args().skip(1).collect();
     let docs = root.join("docs");
     std::fs::create_dir_all(&docs)?;
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("examples/patches"))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
+    let mut files: Vec<PathBuf> = Vec::new();
+    for dir in ["examples/patches", "examples/invalid"] {
+        files.extend(
+            std::fs::read_dir(root.join(dir))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json")),
+        );
+    }
     files.sort();
     for path in files {
-        let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("patch").to_owned();
+        let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("patch").to_owned();
+        let invalid = path.parent().is_some_and(|d| d.ends_with("invalid"));
+        let name = if invalid { format!("invalid-{stem}") } else { stem };
         if !only.is_empty() && !only.contains(&name) {
             continue;
         }

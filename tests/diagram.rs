@@ -233,8 +233,9 @@ fn bad_options_name_the_option() {
 }
 
 fn example_files() -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("examples/patches"))
-        .expect("examples/patches")
+    let mut v: Vec<PathBuf> = ["examples/patches", "examples/invalid"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).expect("examples dir"))
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
@@ -252,7 +253,7 @@ fn every_example_draws_with_every_layer_and_size() {
         DiagramOptions::DEFAULT.with_size(1, 1),
     ];
     let files = example_files();
-    assert!(files.len() >= 10, "examples missing");
+    assert!(files.len() >= 12, "examples missing");
     for path in files {
         let text = std::fs::read_to_string(&path).expect("read");
         let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
@@ -272,7 +273,7 @@ fn every_example_draws_with_every_layer_and_size() {
 
 #[test]
 fn invalid_patch_marks_its_problems() {
-    let text = std::fs::read_to_string(root().join("examples/patches/invalid-gap-and-crossing.json")).expect("read");
+    let text = std::fs::read_to_string(root().join("examples/invalid/gap-and-crossing.json")).expect("read");
     let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
     assert!(Patch::from_raw(raw.clone()).is_err());
     let o = DiagramOptions::DEFAULT;
@@ -334,9 +335,12 @@ fn golden_images() {
     }
     let control = o.with_layers(Layers::DEFAULT.with_control(true).with_mesh(true));
     check_golden("islands-control-mesh", &render_diagram(&example("islands"), &control).expect("render"));
-    let text = std::fs::read_to_string(root().join("examples/patches/invalid-gap-and-crossing.json")).expect("read");
+    let text = std::fs::read_to_string(root().join("examples/invalid/gap-and-crossing.json")).expect("read");
     let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
     check_golden("invalid-gap-and-crossing", &render_raw_diagram(&raw, &o).expect("render"));
+    let text = std::fs::read_to_string(root().join("examples/invalid/self-crossing.json")).expect("read");
+    let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
+    check_golden("invalid-self-crossing", &render_raw_diagram(&raw, &o).expect("render"));
 }
 
 #[test]

@@ -303,7 +303,11 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
     let legend = if legend_on { legend_entries(input, o, extent_shown) } else { Vec::new() };
     let row_h = 1.5 * f;
     let rows = legend_rows(&legend, f, m as f32, (w - 2.0 * m) as f32);
-    let header_lines: Vec<&String> = if text_fits { input.header.iter().take(8).collect() } else { Vec::new() };
+    let header_lines: Vec<String> = if text_fits {
+        input.header.iter().take(8).enumerate().flat_map(|(i, l)| wrap(l, f, i == 0, (w - 2.0 * m) as f32)).take(12).collect()
+    } else {
+        Vec::new()
+    };
     let mut top_gutter = (rows.len() + header_lines.len()) as f64 * f64::from(row_h);
     if labels_on {
         top_gutter += 0.7 * f64::from(f);
@@ -343,9 +347,9 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
             at,
             offset: [0.0, 0.0],
             anchor: Anchor::TopLeft,
-            text: (*line).clone(),
+            text: line.clone(),
             size: f,
-            bold: i == 0,
+            bold: i == 0 && !input.header.is_empty(),
             color: p.problem,
         });
     }
@@ -485,13 +489,13 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
                         scene.push(Layer::Problems, true, Shape::Marker { at: at, kind: MarkerKind::Circle, radius: 7.0, fill: None, line: Some(LineStyle::solid(p.problem, 2.0)) });
                     }
                     if labels_on {
-                        scene.push(Layer::Labels, true, Shape::Label { at: *to, offset: [10.0, 10.0], anchor: Anchor::TopLeft, text: text.clone(), size: 0.9 * f, bold: true, color: p.problem });
+                        scene.push(Layer::Labels, false, side_label(&vp, *to, text, 0.9 * f, w - m, p.problem));
                     }
                 }
                 Problem::Crossing { at, text } => {
                     scene.push(Layer::Problems, true, Shape::Marker { at: *at, kind: MarkerKind::Cross, radius: 7.0, fill: None, line: Some(LineStyle::solid(p.problem, 2.5)) });
                     if labels_on {
-                        scene.push(Layer::Labels, true, Shape::Label { at: *at, offset: [10.0, 10.0], anchor: Anchor::TopLeft, text: text.clone(), size: 0.9 * f, bold: true, color: p.problem });
+                        scene.push(Layer::Labels, false, side_label(&vp, *at, text, 0.9 * f, w - m, p.problem));
                     }
                 }
             }
@@ -503,6 +507,40 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
     }
     scene.sort_layers();
     scene
+}
+
+/// A bold label below-right of `at`, or below-left when it would pass `right_edge` (pixels).
+fn side_label(vp: &Viewport, at: DVec2, t: &str, size: f32, right_edge: f64, color: Rgba) -> Shape {
+    let x = vp.to_pixel(at).x;
+    let fits = x + 10.0 + f64::from(text::measure(t, size, true)) <= right_edge;
+    Shape::Label {
+        at,
+        offset: if fits { [10.0, 10.0] } else { [-10.0, 10.0] },
+        anchor: if fits { Anchor::TopLeft } else { Anchor::TopRight },
+        text: t.to_owned(),
+        size,
+        bold: true,
+        color,
+    }
+}
+
+/// Splits `t` into lines no wider than `width` pixels (at spaces; a long word stays whole).
+fn wrap(t: &str, size: f32, bold: bool, width: f32) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut cur = String::new();
+    for word in t.split(' ') {
+        let cand = if cur.is_empty() { word.to_owned() } else { format!("{cur} {word}") };
+        if !cur.is_empty() && text::measure(&cand, size, bold) > width {
+            lines.push(std::mem::take(&mut cur));
+            cur = format!("   {word}");
+        } else {
+            cur = cand;
+        }
+    }
+    if !cur.is_empty() {
+        lines.push(cur);
+    }
+    lines
 }
 
 /// Places the axis labels greedily in priority order (axis names, range bounds, knot extent,
