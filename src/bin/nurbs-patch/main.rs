@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod common;
+mod diagram_cmd;
 mod mesh_cmd;
 mod validate_cmd;
 
@@ -36,6 +37,8 @@ enum Command {
     Validate(validate_cmd::Args),
     /// Triangulate a patch to a tolerance and write JSON, OBJ, GLB or STL.
     Mesh(mesh_cmd::Args),
+    /// Draw the trim diagram (parameter space: kept region, loops, knots) as a PNG.
+    Diagram(diagram_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,5 +56,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Validate(a) => validate_cmd::run(a),
         Command::Mesh(a) => mesh_cmd::run(a),
+        Command::Diagram(a) => diagram_cmd::run(a),
     }
 }
