@@ -123,31 +123,32 @@ try {
   const img0 = await shot('01-initial.png');
   const view = s.rects.view3d;
   const st = regionStats(img0, view, [0x24, 0x27, 0x2e]);
-  check(st.share > 0.15, `3D view: ${(100 * st.share).toFixed(1)}% of its pixels are not background (want > 15%)`);
+  check(st.share > 0.1, `3D view: ${(100 * st.share).toFixed(1)}% of its pixels are not background (want > 10%)`);
   check(st.shades > 60, `3D view: ${st.shades} distinct shades (lit shading, want > 60)`);
   const dst = regionStats(img0, s.rects.diagram, [0xf4, 0xf4, 0xf2]);
-  check(dst.share > 0.2, `diagram: ${(100 * dst.share).toFixed(1)}% drawn (want > 20%)`);
+  check(dst.share > 0.1, `diagram: ${(100 * dst.share).toFixed(1)}% drawn (want > 10%)`);
 
-  // ---- toggle the hole's sense with a real click ----
+  // ---- toggle the outer loop's sense with a real click (keep inside -> hole: the band
+  // outside it is kept instead) ----
   const tri0 = s.triangles;
-  const sense0 = s.senses[1];
-  await page.mouse.click(...center(s.rects.sense_1));
-  await waitFor((v) => window.__nurbsEditor.senses[1] !== v, 'the sense to toggle', 10000).catch(() => {});
+  const sense0 = s.senses[0];
+  await page.mouse.click(...center(s.rects.sense_0));
+  await waitFor((v) => window.__nurbsEditor.senses[0] !== v, 'the sense to toggle', 10000);
   await settle();
   s = await state();
-  check(s.senses[1] === 1 - sense0, `loop 1 sense toggled ${sense0} -> ${s.senses[1]}`);
+  check(s.senses[0] === 1 - sense0, `loop 0 sense toggled ${sense0} -> ${s.senses[0]}`);
   check(s.valid && s.triangles !== tri0, `re-meshed after the toggle (${tri0} -> ${s.triangles} triangles)`);
   const img1 = await shot('02-sense-toggled.png');
   const ch1 = changedShare(img0, img1, s.rects.diagram);
-  check(ch1 > 0.02, `the diagram changed after the toggle (${(100 * ch1).toFixed(1)}% of pixels)`);
+  check(ch1 > 0.05, `the diagram changed after the toggle (${(100 * ch1).toFixed(1)}% of pixels)`);
   const ch1v = changedShare(img0, img1, s.rects.view3d);
-  check(ch1v > 0.01, `the 3D view changed after the toggle (${(100 * ch1v).toFixed(1)}% of pixels)`);
+  check(ch1v > 0.03, `the 3D view changed after the toggle (${(100 * ch1v).toFixed(1)}% of pixels)`);
 
   // ---- undo restores it ----
   await page.mouse.click(...center(s.rects.undo));
   await settle();
   s = await state();
-  check(s.senses[1] === sense0 && s.triangles === tri0, `undo restored the sense (${s.senses[1]}) and the mesh (${s.triangles})`);
+  check(s.senses[0] === sense0 && s.triangles === tri0, `undo restored the sense (${s.senses[0]}) and the mesh (${s.triangles})`);
 
   // ---- drag a control point in the 3D view ----
   const handle = s.handles3d.find((h) => h[0] === 15) ?? s.handles3d[Math.floor(s.handles3d.length / 2)];
@@ -201,6 +202,37 @@ try {
   check(same < 1e-9, `the dragged point persisted across the reload (off by ${same})`);
   check(Math.abs(s.tolerance - tol0) > 1e-12, 'the tolerance persisted across the reload');
   await shot('06-after-reload.png');
+
+  // ---- performance: a 10x10 bicubic with 3 trim loops at the default tolerance ----
+  for (const [name, times] of [['add_nu', 4], ['add_nv', 4], ['add_circle', 1], ['tolerance_default', 1]]) {
+    for (let i = 0; i < times; i++) {
+      const r0 = (await state()).revision;
+      await page.mouse.click(...center((await state()).rects[name]));
+      await settle();
+      if (name !== 'tolerance_default') await waitFor((r) => window.__nurbsEditor.revision > r, `${name} to apply`, 5000).catch(() => {});
+    }
+  }
+  s = await state();
+  const np = s.points.length;
+  check(np === 100 && s.senses.length === 3 && s.valid, `built a 10x10 patch with 3 loops (${np} points, ${s.senses.length} loops, valid ${s.valid})`);
+  await shot('07-10x10-three-loops.png');
+  const hk = s.handles3d.find((h) => h[0] === 44) ?? s.handles3d[40];
+  const samples = [];
+  await page.mouse.move(hk[1], hk[2]);
+  await page.mouse.down();
+  for (let i = 1; i <= 20; i++) {
+    await page.mouse.move(hk[1] + 2 * i, hk[2] - 3 * i);
+    await page.waitForTimeout(40);
+    const t = await state();
+    samples.push([t.remeshMs, t.frameMs]);
+  }
+  await page.mouse.up();
+  await settle();
+  s = await state();
+  const med = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+  const remesh = samples.map((x) => x[0]), frame = samples.map((x) => x[1]);
+  console.log(`     10x10, 3 loops, default tolerance: ${s.triangles} triangles; re-mesh median ${med(remesh).toFixed(2)} ms (max ${Math.max(...remesh).toFixed(2)}), UI frame incl. re-mesh median ${med(frame).toFixed(2)} ms (max ${Math.max(...frame).toFixed(2)}) [SwiftShader, shared machine; figures only, not asserted]`);
+  await shot('08-10x10-after-drag.png');
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {

@@ -52,6 +52,8 @@ pub fn example(name: &str) -> Option<&'static str> {
     EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
 }
 
+type SceneKey = (u64, Option<(u64, u64)>, u32, u32, bool);
+
 /// A UI action, run at the end of the frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -86,6 +88,7 @@ pub struct EditorApp {
     /// The current display mesh (of the last valid patch).
     pub mesh: PreviewMesh,
     mesh_key: Option<(u64, u64)>,
+    scene: Option<(SceneKey, Option<nurbs_patch::diagram::Scene>)>,
     gpu: Arc<GpuData>,
     renderer: Renderer,
     /// Widget rects of this frame, by name (published for tests).
@@ -113,6 +116,7 @@ impl EditorApp {
             editor,
             mesh: PreviewMesh::default(),
             mesh_key: None,
+            scene: None,
             gpu: Arc::new(GpuData::default()),
             renderer: Renderer::default(),
             rects: BTreeMap::new(),
@@ -141,7 +145,7 @@ impl EditorApp {
         let Some(patch) = self.editor.patch() else { return };
         let tol = self.tolerance();
         self.mesh = preview::mesh(patch, tol);
-        let iso = preview::isoparms(patch, 64);
+        let iso = preview::isoparms(patch, 160, self.mesh.region.as_deref());
         let size = preview::model_size(patch) as f32;
         self.gpu = Arc::new(GpuData::build(self.editor.patch_revision() * 1_000_003 + self.frame, &self.mesh, &iso, size * 0.03));
         if self.settings.fit_pending {
@@ -179,16 +183,37 @@ impl EditorApp {
     }
 
     fn export(&mut self, cmd: &Command) {
-        let Some(_patch) = self.editor.patch() else {
+        let Some(patch) = self.editor.patch() else {
             self.status = "nothing to export: no valid patch".into();
             return;
         };
-        self.status = match cmd {
-            Command::ExportObj | Command::ExportGlb | Command::ExportPng => {
-                "export: waiting for the core's exporters (not on main yet)".into()
+        let stale = if self.editor.is_valid() { "" } else { " (the last valid patch)" };
+        match cmd {
+            Command::ExportObj | Command::ExportGlb => {
+                let Some(mesh) = self.mesh.core.clone() else {
+                    self.status = "no mesh to export".into();
+                    return;
+                };
+                if *cmd == Command::ExportObj {
+                    platform::download("patch.obj", "model/obj", nurbs_patch::export::to_obj(&mesh).as_bytes());
+                } else {
+                    platform::download("patch.glb", "model/gltf-binary", &nurbs_patch::export::to_glb(&mesh));
+                }
+                self.status = format!("exported {} triangles{stale}", mesh.triangle_count());
             }
-            _ => String::new(),
-        };
+            Command::ExportPng => {
+                let layers = nurbs_patch::diagram::Layers::DEFAULT.with_mesh(self.settings.mesh_overlay);
+                let opts = nurbs_patch::diagram::DiagramOptions::DEFAULT.with_size(1024, 1024).with_layers(layers);
+                match nurbs_patch::diagram::render_png(patch, &opts) {
+                    Ok(png) => {
+                        platform::download("diagram.png", "image/png", &png);
+                        self.status = format!("exported the diagram{stale}");
+                    }
+                    Err(e) => self.status = format!("diagram: {e}"),
+                }
+            }
+            _ => {}
+        }
     }
 
     /// One frame of the whole UI.
@@ -269,8 +294,15 @@ impl EditorApp {
         }
 
         let loops = self.editor.loops();
+        let key = (self.editor.revision(), self.mesh_key, right.size().round().x as u32, right.size().round().y as u32, self.settings.mesh_overlay);
+        if self.scene.as_ref().is_none_or(|(k, _)| *k != key) {
+            let valid = if self.editor.is_valid() { self.editor.patch() } else { None };
+            let scene = diagram_view::build(self.editor.raw(), valid, &self.mesh, right.size(), self.settings.mesh_overlay);
+            self.scene = Some((key, scene));
+        }
+        let scene = self.scene.as_ref().and_then(|(_, s)| s.as_ref());
         let mut uid = ui.new_child(egui::UiBuilder::new().max_rect(right));
-        let out = diagram_view::ui(&mut uid, self.editor.patch(), &self.mesh, loops.as_deref(), self.settings.mesh_overlay);
+        let out = diagram_view::ui(&mut uid, scene, loops.as_deref());
         self.trim_handles = out.handles;
         if let (Some((li, ci, k, uv)), Some(mut loops)) = (out.dragged, loops) {
             if let Some(c) = loops.get_mut(li).and_then(|l| l.curves.get_mut(ci)) {

@@ -1,18 +1,59 @@
-//! The trim diagram in (u, v), drawn with egui's painter: the active range, the kept region
-//! (the mesh's own uv triangles), the optional mesh overlay, the trim loops (sampled by the core)
-//! and their control polygons with draggable control points.
+//! The trim diagram in (u, v): the core's diagram [`Scene`] (the same one its PNG export
+//! rasterises, so both look the same) drawn with egui's painter, plus draggable trim control
+//! points on top. The kept region is filled with the editor's own mesh (its uv triangles), so the
+//! diagram shows exactly what the 3D view meshes and nothing is tessellated twice.
 
-use egui::emath::RectTransform;
-use egui::{Color32, Pos2, Rect, Sense, Shape, Stroke, Vec2};
-use nurbs_patch::{Patch, Sense as LoopSense};
+use egui::{Align2, Color32, FontId, Pos2, Rect, Sense, Stroke, Vec2};
+use glam::DVec2;
+use nurbs_patch::diagram::{self, Anchor, DiagramOptions, Layer, Layers, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch};
+use nurbs_patch::{Patch, RawPatch};
 
 use crate::preview::PreviewMesh;
 use crate::trims::LoopEdit;
 
-/// The colour of a loop by its sense (kept inside: green; hole: red), as in the core's diagram.
+/// The colour of a loop by its sense, from the core's diagram palette.
 #[must_use]
 pub fn sense_color(sense: u8) -> Color32 {
-    if sense == 0 { Color32::from_rgb(0x1f, 0x9d, 0x55) } else { Color32::from_rgb(0xd6, 0x3a, 0x3a) }
+    let p = diagram::Palette::DEFAULT;
+    color(if sense == 0 { p.keep_loop } else { p.hole_loop })
+}
+
+fn color(c: Rgba) -> Color32 {
+    Color32::from_rgba_unmultiplied(c.r, c.g, c.b, c.a)
+}
+
+fn stroke(l: &LineStyle) -> Stroke {
+    Stroke::new(l.width, color(l.color))
+}
+
+/// Builds the scene for a `size` (points) view of `raw`; `valid` is its patch when it is valid.
+/// The kept region is then filled with `mesh`'s uv triangles, and `overlay` adds their edges.
+#[must_use]
+pub fn build(raw: &RawPatch, valid: Option<&Patch>, mesh: &PreviewMesh, size: Vec2, overlay: bool) -> Option<Scene> {
+    let (w, h) = (size.x.round().clamp(16.0, 4096.0) as u32, size.y.round().clamp(16.0, 4096.0) as u32);
+    let layers = Layers::DEFAULT.with_fill(false).with_mesh(false).with_control(false);
+    let opts = DiagramOptions::DEFAULT.with_size(w, h).with_font_size(12.0).with_layers(layers);
+    // A valid document is already validated: draw its patch; otherwise the raw attributes with
+    // the core's problem markers.
+    let mut scene = match valid {
+        Some(p) => diagram::build_scene(p, &opts).ok()?,
+        None => diagram::build_raw_scene(raw, &opts).ok()?,
+    };
+    if valid.is_some() && !mesh.indices.is_empty() {
+        let uv = |k: u32| {
+            let p = mesh.uvs[k as usize];
+            DVec2::new(f64::from(p[0]), f64::from(p[1]))
+        };
+        let tris: Vec<[DVec2; 3]> = mesh.indices.chunks_exact(3).map(|t| [uv(t[0]), uv(t[1]), uv(t[2])]).collect();
+        let p = opts.palette;
+        if overlay {
+            let segs = mesh.indices.chunks_exact(3).flat_map(|t| [[uv(t[0]), uv(t[1])], [uv(t[1]), uv(t[2])], [uv(t[2]), uv(t[0])]]).collect();
+            scene.push(Layer::Mesh, true, Shape::Segments { segments: segs, line: LineStyle::solid(p.mesh, 0.75) });
+        }
+        scene.push(Layer::Fill, true, Shape::Triangles { triangles: tris, color: p.kept });
+        scene.sort_layers();
+    }
+    Some(scene)
 }
 
 /// What the diagram reports back.
@@ -27,107 +68,187 @@ pub struct DiagramOutput {
     pub handles: Vec<(usize, usize, usize, Pos2)>,
 }
 
-/// Draws the diagram. `patch` is the last valid patch, `loops` the loops being edited.
-pub fn ui(
-    ui: &mut egui::Ui,
-    patch: Option<&Patch>,
-    mesh: &PreviewMesh,
-    loops: Option<&[LoopEdit]>,
-    overlay: bool,
-) -> DiagramOutput {
+fn align(a: Anchor) -> Align2 {
+    match a {
+        Anchor::TopLeft => Align2::LEFT_TOP,
+        Anchor::TopCenter => Align2::CENTER_TOP,
+        Anchor::TopRight => Align2::RIGHT_TOP,
+        Anchor::MiddleLeft => Align2::LEFT_CENTER,
+        Anchor::Center => Align2::CENTER_CENTER,
+        Anchor::MiddleRight => Align2::RIGHT_CENTER,
+        Anchor::BottomLeft => Align2::LEFT_BOTTOM,
+        Anchor::BottomCenter => Align2::CENTER_BOTTOM,
+        Anchor::BottomRight => Align2::RIGHT_BOTTOM,
+    }
+}
+
+/// Paints `scene` into `rect` (scene pixels are points from `rect.min`).
+pub fn paint_scene(painter: &egui::Painter, rect: Rect, scene: &Scene) {
+    let vp = scene.viewport;
+    let at = |uv: DVec2| {
+        let p = vp.to_pixel(uv);
+        rect.min + Vec2::new(p.x as f32, p.y as f32)
+    };
+    painter.rect_filled(rect, 0.0, color(scene.background));
+    let plot = Rect::from_min_max(
+        rect.min + Vec2::new(vp.plot[0] as f32, vp.plot[1] as f32),
+        rect.min + Vec2::new(vp.plot[2] as f32, vp.plot[3] as f32),
+    );
+    let clipped = painter.with_clip_rect(plot.intersect(rect));
+    for item in &scene.items {
+        let p = if item.clip { &clipped } else { painter };
+        match &item.shape {
+            Shape::Triangles { triangles, color: c } => {
+                let mut m = egui::Mesh::default();
+                let c = color(*c);
+                for t in triangles {
+                    let base = m.vertices.len() as u32;
+                    for q in t {
+                        m.colored_vertex(at(*q), c);
+                    }
+                    m.add_triangle(base, base + 1, base + 2);
+                }
+                p.add(egui::Shape::mesh(m));
+            }
+            Shape::Region { .. } => {} // not requested: the fill comes from the mesh
+            Shape::Rect { min, max, fill, line } => {
+                let r = Rect::from_two_pos(at(*min), at(*max));
+                if let Some(f) = fill {
+                    p.rect_filled(r, 0.0, color(*f));
+                }
+                if let Some(l) = line {
+                    if let Some([d, g]) = l.dash {
+                        let pts = vec![r.left_top(), r.right_top(), r.right_bottom(), r.left_bottom(), r.left_top()];
+                        p.extend(egui::Shape::dashed_line(&pts, stroke(l), d, g));
+                    } else {
+                        p.rect_stroke(r, 0.0, stroke(l), egui::StrokeKind::Middle);
+                    }
+                }
+            }
+            Shape::Polyline { points, closed, line } => {
+                let mut pts: Vec<Pos2> = points.iter().map(|q| at(*q)).collect();
+                if *closed && !pts.is_empty() {
+                    pts.push(pts[0]);
+                }
+                if let Some([d, g]) = line.dash {
+                    p.extend(egui::Shape::dashed_line(&pts, stroke(line), d, g));
+                } else {
+                    p.add(egui::Shape::line(pts, stroke(line)));
+                }
+            }
+            Shape::Segments { segments, line } => {
+                let s = stroke(line);
+                for [a, b] in segments {
+                    p.line_segment([at(*a), at(*b)], s);
+                }
+            }
+            Shape::Marker { at: c, kind, radius, fill, line } => {
+                let c = at(*c);
+                let s = line.as_ref().map_or(Stroke::NONE, stroke);
+                match kind {
+                    MarkerKind::Circle => {
+                        p.circle(c, *radius, fill.map_or(Color32::TRANSPARENT, color), s);
+                    }
+                    MarkerKind::Square => {
+                        let r = Rect::from_center_size(c, Vec2::splat(2.0 * radius));
+                        p.rect(r, 0.0, fill.map_or(Color32::TRANSPARENT, color), s, egui::StrokeKind::Middle);
+                    }
+                    MarkerKind::Cross => {
+                        let d = Vec2::splat(*radius);
+                        let s = if s == Stroke::NONE { Stroke::new(2.0, fill.map_or(Color32::BLACK, color)) } else { s };
+                        p.line_segment([c - d, c + d], s);
+                        p.line_segment([c + Vec2::new(-radius, *radius), c + Vec2::new(*radius, -radius)], s);
+                    }
+                }
+            }
+            Shape::Arrow { at: tip, direction, size, color: c } => {
+                let d = vp.dir_to_pixel(*direction);
+                let len = d.length();
+                if len > 0.0 {
+                    let d = Vec2::new((d.x / len) as f32, (d.y / len) as f32);
+                    let n = Vec2::new(-d.y, d.x);
+                    let tip = at(*tip);
+                    let base = tip - d * *size;
+                    p.add(egui::Shape::convex_polygon(vec![tip, base + n * (size * 0.45), base - n * (size * 0.45)], color(*c), Stroke::NONE));
+                }
+            }
+            Shape::Label { at: a, offset, anchor, text, size, bold: _, color: c } => {
+                let pos = at(*a) + Vec2::new(offset[0], offset[1]);
+                p.text(pos, align(*anchor), text, FontId::proportional(*size), color(*c));
+            }
+        }
+    }
+    // Legend.
+    let font = FontId::proportional(scene.font_size);
+    for (row, entries) in scene.legend_rows.iter().enumerate() {
+        let y = rect.top() + scene.legend_origin[1] + row as f32 * scene.legend_row_height + 0.5 * scene.legend_row_height;
+        for &(idx, x) in entries {
+            let Some(e) = scene.legend.get(idx) else { continue };
+            let x = rect.left() + x;
+            let sw = Rect::from_min_size(Pos2::new(x, y - 0.35 * scene.font_size), Vec2::splat(0.7 * scene.font_size));
+            match e.swatch {
+                Swatch::Fill(c) => {
+                    painter.rect_filled(sw, 0.0, color(c));
+                }
+                Swatch::OutlinedFill(c, l) => {
+                    painter.rect(sw, 0.0, color(c), stroke(&l), egui::StrokeKind::Middle);
+                }
+                Swatch::Line(l) => {
+                    painter.line_segment([sw.left_center(), sw.right_center()], stroke(&l));
+                }
+                Swatch::Arrow(c) | Swatch::Marker(_, c) => {
+                    painter.circle_filled(sw.center(), 0.3 * scene.font_size, color(c));
+                }
+            }
+            painter.text(Pos2::new(sw.right() + 4.0, y), Align2::LEFT_CENTER, &e.text, font.clone(), color(scene.text_color));
+        }
+    }
+}
+
+/// Draws the diagram (`scene` laid out for this rect) and the draggable trim control points of
+/// the loops being edited.
+pub fn ui(ui: &mut egui::Ui, scene: Option<&Scene>, loops: Option<&[LoopEdit]>) -> DiagramOutput {
     let (rect, _resp) = ui.allocate_exact_size(ui.available_size(), Sense::hover());
     let mut out = DiagramOutput { rect, dragged: None, drag_ended: false, handles: Vec::new() };
     let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 0.0, Color32::from_rgb(0xf4, 0xf4, 0xf2));
-    let Some(patch) = patch else {
-        painter.text(rect.center(), egui::Align2::CENTER_CENTER, "no valid patch yet", egui::FontId::proportional(14.0), Color32::GRAY);
+    let Some(scene) = scene else {
+        painter.rect_filled(rect, 0.0, Color32::from_gray(0xf4));
+        painter.text(rect.center(), Align2::CENTER_CENTER, "nothing to draw", FontId::proportional(14.0), Color32::GRAY);
         return out;
     };
-    let s = patch.surface();
-    let (ur, vr) = (s.u_range(), s.v_range());
-    // Fit the active range (plus a margin) into the rect, same scale on both axes, v up.
-    let (w, h) = (ur.length(), vr.length());
-    let margin = 0.08 * w.max(h);
-    let (bw, bh) = (w + 2.0 * margin, h + 2.0 * margin);
-    let scale = (rect.width() as f64 / bw).min(rect.height() as f64 / bh);
-    let size = Vec2::new((bw * scale) as f32, (bh * scale) as f32);
-    let screen = Rect::from_center_size(rect.center(), size);
-    let uv_rect = Rect::from_min_max(
-        Pos2::new((ur.min - margin) as f32, (vr.max + margin) as f32),
-        Pos2::new((ur.max + margin) as f32, (vr.min - margin) as f32),
-    );
-    let to_screen = RectTransform::from_to(uv_rect, screen);
-    let from_screen = to_screen.inverse();
-    let at = |u: f64, v: f64| to_screen.transform_pos(Pos2::new(u as f32, v as f32));
-
-    // Active range.
-    let range = Rect::from_two_pos(at(ur.min, vr.min), at(ur.max, vr.max));
-    painter.rect_filled(range, 0.0, Color32::WHITE);
-    // Kept region: the mesh's own triangles in (u, v).
-    let screen_uv: Vec<Pos2> = mesh.uvs.iter().map(|p| at(f64::from(p[0]), f64::from(p[1]))).collect();
-    if !mesh.indices.is_empty() {
-        let mut m = egui::Mesh::default();
-        for p in &screen_uv {
-            m.colored_vertex(*p, Color32::from_rgb(0xbf, 0xd7, 0xf2));
-        }
-        m.indices = mesh.indices.clone();
-        painter.add(Shape::mesh(m));
-    }
-    if overlay {
-        let stroke = Stroke::new(0.5, Color32::from_rgba_unmultiplied(0x30, 0x50, 0x80, 140));
-        for t in mesh.indices.chunks_exact(3) {
-            let p = [screen_uv[t[0] as usize], screen_uv[t[1] as usize], screen_uv[t[2] as usize]];
-            painter.add(Shape::closed_line(p.to_vec(), stroke));
-        }
-    }
-    painter.rect_stroke(range, 0.0, Stroke::new(1.0, Color32::DARK_GRAY), egui::StrokeKind::Middle);
-
-    // The loops as the core evaluates them (last valid patch).
-    for lp in patch.loops() {
-        let color = sense_color(if lp.sense() == LoopSense::KeepInside { 0 } else { 1 });
-        for c in lp.curves() {
-            let r = c.range();
-            let n = 24 * c.control_points().len().max(2);
-            let pts: Vec<Pos2> = (0..=n)
-                .map(|k| {
-                    let p = c.point(r.lerp(k as f64 / n as f64));
-                    at(p.x, p.y)
-                })
-                .collect();
-            painter.add(Shape::line(pts, Stroke::new(2.0, color)));
-        }
-    }
-
-    // Control polygons and draggable control points of the loops being edited.
-    if let Some(loops) = loops {
-        for (li, lp) in loops.iter().enumerate() {
-            let color = sense_color(lp.sense);
-            for (ci, c) in lp.curves.iter().enumerate() {
-                let pts: Vec<Pos2> = (0..c.pts.len()).map(|k| { let p = c.point(k); at(p[0], p[1]) }).collect();
-                painter.add(Shape::dashed_line(&pts, Stroke::new(1.0, color.gamma_multiply(0.6)), 4.0, 3.0));
-                for (k, &pos) in pts.iter().enumerate() {
-                    if !rect.contains(pos) {
-                        continue;
+    paint_scene(&painter, rect, scene);
+    let vp = scene.viewport;
+    let at = |uv: [f64; 2]| {
+        let p = vp.to_pixel(DVec2::new(uv[0], uv[1]));
+        rect.min + Vec2::new(p.x as f32, p.y as f32)
+    };
+    let Some(loops) = loops else { return out };
+    for (li, lp) in loops.iter().enumerate() {
+        let c = sense_color(lp.sense);
+        for (ci, curve) in lp.curves.iter().enumerate() {
+            let pts: Vec<Pos2> = (0..curve.pts.len()).map(|k| at(curve.point(k))).collect();
+            painter.extend(egui::Shape::dashed_line(&pts, Stroke::new(1.0, c.gamma_multiply(0.7)), 4.0, 3.0));
+            for (k, &pos) in pts.iter().enumerate() {
+                if !rect.contains(pos) {
+                    continue;
+                }
+                let id = ui.scope_id().with(("trimcp", li, ci, k));
+                let hr = ui.interact(Rect::from_center_size(pos, Vec2::splat(12.0)), id, Sense::drag());
+                let hot = hr.hovered() || hr.dragged();
+                let r = Rect::from_center_size(pos, Vec2::splat(if hot { 10.0 } else { 7.0 }));
+                painter.rect(r, 1.0, if hot { Color32::YELLOW } else { Color32::WHITE }, Stroke::new(1.5, c), egui::StrokeKind::Middle);
+                out.handles.push((li, ci, k, pos));
+                if hr.dragged() {
+                    if let Some(ptr) = hr.interact_pointer_pos() {
+                        let uv = vp.to_uv(DVec2::new(f64::from(ptr.x - rect.left()), f64::from(ptr.y - rect.top())));
+                        out.dragged = Some((li, ci, k, [uv.x, uv.y]));
                     }
-                    let id = ui.scope_id().with(("trimcp", li, ci, k));
-                    let hr = ui.interact(Rect::from_center_size(pos, Vec2::splat(12.0)), id, Sense::drag());
-                    let hot = hr.hovered() || hr.dragged();
-                    painter.rect_filled(Rect::from_center_size(pos, Vec2::splat(if hot { 9.0 } else { 7.0 })), 1.0, if hot { Color32::YELLOW } else { color });
-                    out.handles.push((li, ci, k, pos));
-                    if hr.dragged() {
-                        if let Some(ptr) = hr.interact_pointer_pos() {
-                            let uv = from_screen.transform_pos(ptr);
-                            out.dragged = Some((li, ci, k, [f64::from(uv.x), f64::from(uv.y)]));
-                        }
-                    }
-                    if hr.drag_stopped() {
-                        out.drag_ended = true;
-                    }
+                }
+                if hr.drag_stopped() {
+                    out.drag_ended = true;
                 }
             }
         }
     }
-    painter.text(range.left_bottom() + Vec2::new(0.0, 4.0), egui::Align2::LEFT_TOP, format!("u {:.3} .. {:.3}", ur.min, ur.max), egui::FontId::proportional(11.0), Color32::DARK_GRAY);
-    painter.text(range.left_top() - Vec2::new(0.0, 4.0), egui::Align2::LEFT_BOTTOM, format!("v {:.3} .. {:.3}", vr.min, vr.max), egui::FontId::proportional(11.0), Color32::DARK_GRAY);
     out
 }

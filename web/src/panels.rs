@@ -316,6 +316,11 @@ fn tess_ui(ui: &mut Ui, app: &mut EditorApp) {
         if r.changed() && tol > 0.0 {
             app.settings.tolerance_rel = tol / size;
         }
+        let r = ui.small_button("default").on_hover_text("the core's default: 1e-3 of the control-box diagonal");
+        app.rects.insert("tolerance_default".into(), r.rect);
+        if r.clicked() {
+            app.settings.tolerance_rel = 1.0e-3;
+        }
     });
     let m = &app.mesh;
     egui::Grid::new("stats").num_columns(2).show(ui, |ui| {

@@ -1,7 +1,12 @@
 //! What the views draw, computed by the core from the last valid patch: the mesh (with its
 //! statistics and timing) and the isoparametric curves at the knots.
 
-use nurbs_patch::Patch;
+use std::sync::Arc;
+
+use nurbs_patch::{Mesh, Patch, TessellateOptions, TrimRegion};
+
+/// The most triangles the editor asks the core for.
+pub const MAX_TRIANGLES: usize = 400_000;
 
 /// A display mesh (f32, ready for the GPU) plus the core's statistics.
 #[derive(Clone, Debug, Default)]
@@ -22,6 +27,10 @@ pub struct PreviewMesh {
     pub ms: f64,
     /// Why there is no mesh, if there is none.
     pub error: Option<String>,
+    /// The core's mesh (for the exports).
+    pub core: Option<Arc<Mesh>>,
+    /// The trim region the mesh was classified with (reused for the isoparms).
+    pub region: Option<Arc<TrimRegion>>,
 }
 
 impl PreviewMesh {
@@ -40,39 +49,35 @@ pub fn model_size(patch: &Patch) -> f64 {
     if d.is_finite() && d > 0.0 { d } else { 1.0 }
 }
 
-/// A temporary preview until the core's tessellator lands: the untrimmed surface on a grid,
-/// evaluated by the core (the trims are not applied).
+/// Tessellates `patch` to `tolerance` (absolute, model units) with the core.
 #[must_use]
 pub fn mesh(patch: &Patch, tolerance: f64) -> PreviewMesh {
     let t0 = web_time::Instant::now();
-    let s = patch.surface();
-    let (ur, vr) = (s.u_range(), s.v_range());
-    let n = 48usize;
-    let mut m = PreviewMesh { tolerance, ..PreviewMesh::default() };
-    for i in 0..=n {
-        for j in 0..=n {
-            let (u, v) = (ur.lerp(j as f64 / n as f64), vr.lerp(i as f64 / n as f64));
-            let p = s.evaluate_unchecked(u, v);
-            m.positions.push([p.point.x as f32, p.point.y as f32, p.point.z as f32]);
-            m.normals.push([p.normal.x as f32, p.normal.y as f32, p.normal.z as f32]);
-            m.uvs.push([u as f32, v as f32]);
-        }
+    // Bounded so that a tiny tolerance on a big patch cannot stall the page.
+    let opts = TessellateOptions::DEFAULT.with_tolerance(tolerance).with_max_triangles(MAX_TRIANGLES);
+    let result = nurbs_patch::tessellate::tessellate_with_region(patch, &opts);
+    let ms = t0.elapsed().as_secs_f64() * 1000.0;
+    match result {
+        Ok((m, region)) => PreviewMesh {
+            positions: m.positions.iter().map(|p| p.map(|x| x as f32)).collect(),
+            normals: m.normals.iter().map(|p| p.map(|x| x as f32)).collect(),
+            uvs: m.uvs.iter().map(|p| p.map(|x| x as f32)).collect(),
+            indices: m.indices.clone(),
+            max_deviation: m.max_deviation,
+            tolerance: m.tolerance,
+            ms,
+            error: None,
+            core: Some(Arc::new(m)),
+            region: Some(Arc::new(region)),
+        },
+        Err(e) => PreviewMesh { error: Some(e.to_string()), tolerance, ms, ..PreviewMesh::default() },
     }
-    let w = n as u32 + 1;
-    for i in 0..n as u32 {
-        for j in 0..n as u32 {
-            let a = i * w + j;
-            m.indices.extend_from_slice(&[a, a + 1, a + w + 1, a, a + w + 1, a + w]);
-        }
-    }
-    m.ms = t0.elapsed().as_secs_f64() * 1000.0;
-    m
 }
 
-/// The isoparametric curves at the distinct knots inside the active range (both directions), as
-/// polylines evaluated by the core.
+/// The isoparametric curves at the distinct knots inside the active range (both directions),
+/// evaluated by the core and cut to the kept region (the core's D6 classification, `region`).
 #[must_use]
-pub fn isoparms(patch: &Patch, samples: usize) -> Vec<Vec<[f32; 3]>> {
+pub fn isoparms(patch: &Patch, samples: usize, region: Option<&TrimRegion>) -> Vec<Vec<[f32; 3]>> {
     let s = patch.surface();
     let (ur, vr) = (s.u_range(), s.v_range());
     let mut out = Vec::new();
@@ -81,21 +86,29 @@ pub fn isoparms(patch: &Patch, samples: usize) -> Vec<Vec<[f32; 3]>> {
         v.dedup();
         v
     };
+    let mut trace = |uv: &dyn Fn(f64) -> (f64, f64)| {
+        let mut cur: Vec<[f32; 3]> = Vec::new();
+        for k in 0..=samples {
+            let (u, v) = uv(k as f64 / samples as f64);
+            let kept = region.is_none_or(|r| r.contains(glam::DVec2::new(u, v)));
+            if kept {
+                let p = s.point_unchecked(u, v);
+                cur.push([p.x as f32, p.y as f32, p.z as f32]);
+            } else if cur.len() > 1 {
+                out.push(std::mem::take(&mut cur));
+            } else {
+                cur.clear();
+            }
+        }
+        if cur.len() > 1 {
+            out.push(cur);
+        }
+    };
     for u in distinct(s.u_knots().knots(), ur.min, ur.max) {
-        out.push(
-            (0..=samples)
-                .map(|k| s.point_unchecked(u, vr.lerp(k as f64 / samples as f64)))
-                .map(|p| [p.x as f32, p.y as f32, p.z as f32])
-                .collect(),
-        );
+        trace(&|t| (u, vr.lerp(t)));
     }
     for v in distinct(s.v_knots().knots(), vr.min, vr.max) {
-        out.push(
-            (0..=samples)
-                .map(|k| s.point_unchecked(ur.lerp(k as f64 / samples as f64), v))
-                .map(|p| [p.x as f32, p.y as f32, p.z as f32])
-                .collect(),
-        );
+        trace(&|t| (ur.lerp(t), v));
     }
     out
 }

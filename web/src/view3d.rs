@@ -37,7 +37,7 @@ impl Camera {
         let c = Vec3::from(lo).lerp(Vec3::from(hi), 0.5);
         let d = (Vec3::from(hi) - Vec3::from(lo)).length().max(1e-3);
         self.target = c.into();
-        self.distance = d * 1.9;
+        self.distance = d * 1.45;
     }
 
     fn eye(&self) -> Vec3 {
