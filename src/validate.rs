@@ -576,7 +576,11 @@ impl Validator {
         nu: Option<usize>,
         nv: Option<usize>,
     ) -> Option<(Vec<DVec4>, bool)> {
-        let (has_p, has_pw) = (self.given("P", &raw.p), self.given("Pw", &raw.pw));
+        // A misspelled `p` or `PW` (already reported) only stands in when neither is really given.
+        let (has_p, has_pw) = (self.in_input("P", &raw.p), self.in_input("Pw", &raw.pw));
+        if !has_p && !has_pw && (self.is_unreadable("P") || self.is_unreadable("Pw")) {
+            return None;
+        }
         let (attr, values, stride, rational) = match (has_p, has_pw) {
             (true, true) => {
                 let detail =
