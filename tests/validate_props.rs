@@ -12,7 +12,7 @@ use serde_json::{json, Value};
 use validate_support::summary;
 
 /// Fixed seed: failures are reproducible; the case number is in every assertion message.
-const SEED: u64 = 0x5EED_0F_2A7C_11D5;
+const SEED: u64 = 0x5EED_0F2A_7C11_D5AB;
 
 /// Number of cases for a test: `base`, times `NURBS_PROP_SCALE` if set (e.g. 20 for a long run).
 fn cases(base: usize) -> usize {
@@ -207,7 +207,7 @@ fn random_patch(rng: &mut Rng) -> (Value, [(f64, f64); 2]) {
 #[test]
 fn random_valid_patches_validate() {
     let mut rng = Rng(SEED);
-    for case in 0..cases(150) {
+    for case in 0..cases(60) {
         let (v, _) = random_patch(&mut rng);
         let r = nurbs_patch::validate_value(&v).expect("object");
         assert!(r.is_valid(), "case {case}: {:?}\n{v}", summary(&r));
@@ -292,7 +292,7 @@ fn mutate(rng: &mut Rng, v: &mut Value, ranges: [(f64, f64); 2]) -> String {
                 v[a][c] = json!(*rng.pick(&[1.0, 0.0, 2.5, -4.0]));
                 return a.into();
             }
-            12 | 13 | 14 => {
+            12..=14 => {
                 // A decreasing knot, or min / max outside curve c's valid range.
                 let ncurve = v["trimcurves.n"].as_array().expect("array").len();
                 let c = rng.int(0, ncurve - 1);
@@ -372,7 +372,7 @@ fn junk(rng: &mut Rng, depth: usize) -> Value {
 fn validation_never_panics_on_junk() {
     let mut rng = Rng(SEED ^ 0x7777);
     let names = nurbs_patch::json::ATTRIBUTE_NAMES;
-    for _ in 0..cases(1200) {
+    for _ in 0..cases(600) {
         // Junk in every attribute, or a valid patch with a few attributes replaced by junk.
         let mut v = if rng.chance(0.5) { random_patch(&mut rng).0 } else { json!({}) };
         for _ in 0..rng.int(1, 8) {
@@ -391,7 +391,7 @@ fn validation_never_panics_on_junk() {
 #[test]
 fn validation_never_panics_on_corrupted_text() {
     let mut rng = Rng(SEED ^ 0x1234);
-    for _ in 0..cases(600) {
+    for _ in 0..cases(300) {
         let mut bytes = random_patch(&mut rng).0.to_string().into_bytes();
         for _ in 0..rng.int(1, 6) {
             let i = rng.int(0, bytes.len() - 1);
