@@ -133,7 +133,13 @@ impl KnotVector {
         if self.order <= SMALL {
             basis_funs_impl::<SMALL>(&self.knots, self.order - 1, span, t, out);
         } else {
-            basis_funs_impl::<{ crate::limits::MAX_ORDER }>(&self.knots, self.order - 1, span, t, out);
+            basis_funs_impl::<{ crate::limits::MAX_ORDER }>(
+                &self.knots,
+                self.order - 1,
+                span,
+                t,
+                out,
+            );
         }
     }
 
@@ -215,7 +221,11 @@ fn ders_basis_funs_impl<const M: usize>(
         for r in 0..j {
             // Lower triangle: knot differences; upper triangle: basis functions.
             ndu[j][r] = right[r + 1] + left[j - r];
-            let temp = if ndu[j][r] != 0.0 { ndu[r][j - 1] / ndu[j][r] } else { 0.0 };
+            let temp = if ndu[j][r] != 0.0 {
+                ndu[r][j - 1] / ndu[j][r]
+            } else {
+                0.0
+            };
             ndu[r][j] = saved + right[r + 1] * temp;
             saved = left[j - r] * temp;
         }
@@ -242,16 +252,28 @@ fn ders_basis_funs_impl<const M: usize>(
                 d = a[s2][0] * ndu[rk as usize][pk];
             }
             let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
-            let j2 = if (r as isize - 1) <= pk as isize { kk - 1 } else { p - r };
+            let j2 = if (r as isize - 1) <= pk as isize {
+                kk - 1
+            } else {
+                p - r
+            };
             for j in j1..=j2 {
                 let idx = (rk + j as isize) as usize;
                 let den = ndu[pk + 1][idx];
-                a[s2][j] = if den != 0.0 { (a[s1][j] - a[s1][j - 1]) / den } else { 0.0 };
+                a[s2][j] = if den != 0.0 {
+                    (a[s1][j] - a[s1][j - 1]) / den
+                } else {
+                    0.0
+                };
                 d += a[s2][j] * ndu[idx][pk];
             }
             if r <= pk {
                 let den = ndu[pk + 1][r];
-                a[s2][kk] = if den != 0.0 { -a[s1][kk - 1] / den } else { 0.0 };
+                a[s2][kk] = if den != 0.0 {
+                    -a[s1][kk - 1] / den
+                } else {
+                    0.0
+                };
                 d += a[s2][kk] * ndu[r][pk];
             }
             out[kk * ord + r] = d;
@@ -280,7 +302,8 @@ mod tests {
         if p == 0 {
             let inside = k[i] <= t && t < k[i + 1];
             // At the very end of the vector, the last non-empty span is closed.
-            let at_end = last && t == k[i + 1] && k[i] < k[i + 1] && k[i + 1..].iter().all(|&x| x == t);
+            let at_end =
+                last && t == k[i + 1] && k[i] < k[i + 1] && k[i + 1..].iter().all(|&x| x == t);
             return if inside || at_end { 1.0 } else { 0.0 };
         }
         let mut v = 0.0;
@@ -317,7 +340,7 @@ mod tests {
         assert_eq!(u.find_span_in(3.0, 3.0), 4);
         assert_eq!(u.find_span_in(2.9, 3.0), 4);
         let _ = u.find_span(f64::NAN); // must not panic
-        // Unclamped uniform: valid range [k[2], k[5]] = [2, 5].
+                                       // Unclamped uniform: valid range [k[2], k[5]] = [2, 5].
         let w = kv(5, 3, &[0., 1., 2., 3., 4., 5., 6., 7.]);
         assert_eq!(w.find_span(2.0), 2);
         assert_eq!(w.find_span(5.0), 4);
@@ -330,7 +353,11 @@ mod tests {
             (8, 3, vec![0., 0., 0., 1., 2., 3., 4., 4., 5., 5., 5.]),
             (5, 3, vec![0., 1., 2., 3., 4., 5., 6., 7.]),
             (6, 4, vec![0., 0., 0., 0., 0.3, 0.3, 1., 1., 1., 1.]),
-            (7, 4, vec![-2., -2., -2., -2., -0.5, -0.5, -0.5, 3., 3., 3., 3.]),
+            (
+                7,
+                4,
+                vec![-2., -2., -2., -2., -0.5, -0.5, -0.5, 3., 3., 3., 3.],
+            ),
             (4, 2, vec![0., 0., 1., 1., 2., 2.]),
             (5, 5, vec![0., 0., 0., 0., 0., 1., 1., 1., 1., 1.]),
         ];
@@ -353,7 +380,13 @@ mod tests {
                     assert!(b[j] >= 0.0);
                     assert!((b[j] - d[j]).abs() < 1e-14);
                     let reference = cox_de_boor(&k, s + 1 - o + j, o - 1, t, t == r.max);
-                    assert!((b[j] - reference).abs() < 1e-13, "N_{} at {t}: {} vs {}", s + 1 - o + j, b[j], reference);
+                    assert!(
+                        (b[j] - reference).abs() < 1e-13,
+                        "N_{} at {t}: {} vs {}",
+                        s + 1 - o + j,
+                        b[j],
+                        reference
+                    );
                 }
             }
         }

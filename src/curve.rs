@@ -45,7 +45,12 @@ impl TrimCurve {
 
     fn check(&self, t: f64) -> Result<(), EvalError> {
         if !(t >= self.range.min && t <= self.range.max) {
-            return Err(EvalError::OutOfRange { parameter: "t", value: t, min: self.range.min, max: self.range.max });
+            return Err(EvalError::OutOfRange {
+                parameter: "t",
+                value: t,
+                min: self.range.min,
+                max: self.range.max,
+            });
         }
         Ok(())
     }

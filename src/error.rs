@@ -370,6 +370,15 @@ pub enum EvalError {
         /// The allowed range.
         max: f64,
     },
+    /// A caller-provided buffer has the wrong length (grid and batch evaluation).
+    BufferSize {
+        /// Which buffer (`"points"`, `"normals"`, `"uvs"`).
+        buffer: &'static str,
+        /// The length needed.
+        expected: usize,
+        /// The length given.
+        actual: usize,
+    },
 }
 
 impl fmt::Display for EvalError {
@@ -379,6 +388,9 @@ impl fmt::Display for EvalError {
                 f,
                 "{parameter} = {value} is outside the active range [{min}, {max}]"
             ),
+            EvalError::BufferSize { buffer, expected, actual } => {
+                write!(f, "the {buffer} buffer holds {actual} values, {expected} are needed")
+            }
         }
     }
 }

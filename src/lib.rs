@@ -25,6 +25,7 @@ pub mod basis;
 pub mod curve;
 pub mod diagram;
 pub mod error;
+pub mod grid;
 pub mod json;
 pub mod limits;
 pub mod model;
@@ -37,5 +38,6 @@ pub use error::{
     Error, EvalError, ParseError, Report, ValidationError, ValidationErrorKind, Warning, WarningKind,
 };
 pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, TrimCurve, TrimLoop};
+pub use grid::SurfaceGrid;
 pub use surface::{SurfaceDerivatives, SurfacePoint};
 pub use validate::{validate_json, validate_value};

@@ -70,13 +70,23 @@ const BINOM: [[f64; MAX_D + 1]; MAX_D + 1] = [
 ];
 
 impl Surface {
-    fn check(&self, u: f64, v: f64) -> Result<(), EvalError> {
+    pub(crate) fn check_uv(&self, u: f64, v: f64) -> Result<(), EvalError> {
         let (ur, vr) = (self.urange, self.vrange);
         if !(u >= ur.min && u <= ur.max) {
-            return Err(EvalError::OutOfRange { parameter: "u", value: u, min: ur.min, max: ur.max });
+            return Err(EvalError::OutOfRange {
+                parameter: "u",
+                value: u,
+                min: ur.min,
+                max: ur.max,
+            });
         }
         if !(v >= vr.min && v <= vr.max) {
-            return Err(EvalError::OutOfRange { parameter: "v", value: v, min: vr.min, max: vr.max });
+            return Err(EvalError::OutOfRange {
+                parameter: "v",
+                value: v,
+                min: vr.min,
+                max: vr.max,
+            });
         }
         Ok(())
     }
@@ -84,7 +94,10 @@ impl Surface {
     /// The D8 spans of `(u, v)` with the active range's upper ends.
     #[inline]
     pub(crate) fn spans(&self, u: f64, v: f64) -> (usize, usize) {
-        (self.u.find_span_in(u, self.urange.max), self.v.find_span_in(v, self.vrange.max))
+        (
+            self.u.find_span_in(u, self.urange.max),
+            self.v.find_span_in(v, self.vrange.max),
+        )
     }
 
     /// Evaluates point, first derivatives and unit normal at `(u, v)`.
@@ -108,7 +121,7 @@ impl Surface {
     /// # Ok(()) }
     /// ```
     pub fn evaluate(&self, u: f64, v: f64) -> Result<SurfacePoint, EvalError> {
-        self.check(u, v)?;
+        self.check_uv(u, v)?;
         Ok(self.evaluate_unchecked(u, v))
     }
 
@@ -120,7 +133,12 @@ impl Surface {
         let mut s = [[DVec3::ZERO; MAX_D + 1]; MAX_D + 1];
         self.ders_at(su, sv, u, v, 1, &mut s);
         let normal = self.normal_at(u, v, su, sv, s[1][0], s[0][1]);
-        SurfacePoint { point: s[0][0], du: s[1][0], dv: s[0][1], normal }
+        SurfacePoint {
+            point: s[0][0],
+            du: s[1][0],
+            dv: s[0][1],
+            normal,
+        }
     }
 
     /// The point S(u, v).
@@ -128,7 +146,7 @@ impl Surface {
     /// # Errors
     /// [`EvalError::OutOfRange`] as for [`evaluate`](Self::evaluate).
     pub fn point(&self, u: f64, v: f64) -> Result<DVec3, EvalError> {
-        self.check(u, v)?;
+        self.check_uv(u, v)?;
         Ok(self.point_unchecked(u, v))
     }
 
@@ -160,7 +178,7 @@ impl Surface {
     /// # Ok(()) }
     /// ```
     pub fn normal(&self, u: f64, v: f64) -> Result<DVec3, EvalError> {
-        self.check(u, v)?;
+        self.check_uv(u, v)?;
         Ok(self.evaluate_unchecked(u, v).normal)
     }
 
@@ -184,7 +202,7 @@ impl Surface {
     /// # Ok(()) }
     /// ```
     pub fn derivatives(&self, u: f64, v: f64) -> Result<SurfaceDerivatives, EvalError> {
-        self.check(u, v)?;
+        self.check_uv(u, v)?;
         Ok(self.derivatives_unchecked(u, v, 2))
     }
 
@@ -313,7 +331,15 @@ impl Surface {
 
     /// The unit normal at `(u, v)` (spans `su`, `sv`) from the partials, with the D7 limit where
     /// their cross product vanishes.
-    pub(crate) fn normal_at(&self, u: f64, v: f64, su: usize, sv: usize, du: DVec3, dv: DVec3) -> DVec3 {
+    pub(crate) fn normal_at(
+        &self,
+        u: f64,
+        v: f64,
+        su: usize,
+        sv: usize,
+        du: DVec3,
+        dv: DVec3,
+    ) -> DVec3 {
         let n = du.cross(dv);
         let len = n.length();
         let thr = self.degenerate_threshold(su, sv);
@@ -421,6 +447,8 @@ impl Patch {
     /// # Errors
     /// The first [`EvalError::OutOfRange`] met.
     pub fn evaluate_all(&self, uvs: &[DVec2]) -> Result<Vec<SurfacePoint>, EvalError> {
-        uvs.iter().map(|p| self.surface.evaluate(p.x, p.y)).collect()
+        uvs.iter()
+            .map(|p| self.surface.evaluate(p.x, p.y))
+            .collect()
     }
 }

@@ -43,12 +43,23 @@ fn knots(n: usize, order: usize, rng: &mut Rng) -> Vec<f64> {
 }
 
 /// A random `nu x nv` patch JSON: `P` (polynomial) or `Pw` with weights in [0.5, 2].
-fn random_patch(rng: &mut Rng, nu: usize, nv: usize, uo: usize, vo: usize, rational: bool) -> serde_json::Value {
+fn random_patch(
+    rng: &mut Rng,
+    nu: usize,
+    nv: usize,
+    uo: usize,
+    vo: usize,
+    rational: bool,
+) -> serde_json::Value {
     let (uk, vk) = (knots(nu, uo, rng), knots(nv, vo, rng));
     let mut vals = Vec::new();
     for i in 0..nv {
         for j in 0..nu {
-            let p = [j as f64 + rng.range(-0.3, 0.3), i as f64 + rng.range(-0.3, 0.3), rng.range(-1.0, 1.0)];
+            let p = [
+                j as f64 + rng.range(-0.3, 0.3),
+                i as f64 + rng.range(-0.3, 0.3),
+                rng.range(-1.0, 1.0),
+            ];
             if rational {
                 let w = rng.range(0.5, 2.0);
                 vals.extend_from_slice(&[p[0] * w, p[1] * w, p[2] * w, w]);
@@ -103,7 +114,10 @@ fn moving_a_control_point_changes_only_its_support() {
     for _ in 0..500 {
         let (u, vv) = (rng.next(), rng.next());
         let inside = uk[j] < u && u < uk[j + 4] && vk[i] < vv && vv < vk[i + 3];
-        let (pa, pb) = (a.evaluate(u, vv).unwrap().point, b.evaluate(u, vv).unwrap().point);
+        let (pa, pb) = (
+            a.evaluate(u, vv).unwrap().point,
+            b.evaluate(u, vv).unwrap().point,
+        );
         if inside {
             assert!((pa - pb).length() > 0.0);
         } else {
@@ -118,11 +132,20 @@ fn affine_invariance() {
     for rational in [false, true] {
         let v = random_patch(&mut rng, 6, 5, 4, 3, rational);
         let a = patch(&v);
-        let m = DMat3::from_cols(DVec3::new(1.2, 0.3, -0.4), DVec3::new(-0.2, 0.9, 0.5), DVec3::new(0.7, 0.1, 1.1));
+        let m = DMat3::from_cols(
+            DVec3::new(1.2, 0.3, -0.4),
+            DVec3::new(-0.2, 0.9, 0.5),
+            DVec3::new(0.7, 0.1, 1.1),
+        );
         let t = DVec3::new(3.0, -2.0, 0.5);
         let mut w = v.clone();
         let (key, stride) = if rational { ("Pw", 4) } else { ("P", 3) };
-        let vals: Vec<f64> = v[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let vals: Vec<f64> = v[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
         let mut out = Vec::new();
         for c in vals.chunks(stride) {
             let wt = if rational { c[3] } else { 1.0 };
@@ -149,9 +172,17 @@ fn equal_weights_equal_polynomial_and_weight_scaling() {
     let mut rng = Rng(SEED ^ 3);
     let v = random_patch(&mut rng, 6, 6, 4, 4, false);
     let poly = patch(&v);
-    let pts: Vec<f64> = v["P"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let pts: Vec<f64> = v["P"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     for c in [1.0, 0.37, 8.0] {
-        let pw: Vec<f64> = pts.chunks(3).flat_map(|p| [p[0] * c, p[1] * c, p[2] * c, c]).collect();
+        let pw: Vec<f64> = pts
+            .chunks(3)
+            .flat_map(|p| [p[0] * c, p[1] * c, p[2] * c, c])
+            .collect();
         let mut w = v.clone();
         w.as_object_mut().unwrap().remove("P");
         w["Pw"] = json!(pw);
@@ -169,11 +200,19 @@ fn equal_weights_equal_polynomial_and_weight_scaling() {
     let r = random_patch(&mut rng, 5, 5, 3, 3, true);
     let a = patch(&r);
     let mut s = r.clone();
-    s["Pw"] = json!(r["Pw"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() * 3.5).collect::<Vec<_>>());
+    s["Pw"] = json!(r["Pw"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap() * 3.5)
+        .collect::<Vec<_>>());
     let b = patch(&s);
     for _ in 0..100 {
         let (u, vv) = (rng.next(), rng.next());
-        let (pa, pb) = (a.surface().derivatives(u, vv).unwrap(), b.surface().derivatives(u, vv).unwrap());
+        let (pa, pb) = (
+            a.surface().derivatives(u, vv).unwrap(),
+            b.surface().derivatives(u, vv).unwrap(),
+        );
         assert!((pa.point - pb.point).length() < 1e-13);
         assert!((pa.duv - pb.duv).length() < 1e-10 * (1.0 + pa.duv.length()));
     }
@@ -182,7 +221,13 @@ fn equal_weights_equal_polynomial_and_weight_scaling() {
 #[test]
 fn derivatives_match_central_differences() {
     let mut rng = Rng(SEED ^ 4);
-    for (uo, vo, rational) in [(4, 4, false), (4, 3, true), (3, 5, true), (2, 2, false), (5, 2, true)] {
+    for (uo, vo, rational) in [
+        (4, 4, false),
+        (4, 3, true),
+        (3, 5, true),
+        (2, 2, false),
+        (5, 2, true),
+    ] {
         let v = random_patch(&mut rng, uo + 3, vo + 2, uo, vo, rational);
         let p = patch(&v);
         let s = p.surface();
@@ -193,7 +238,9 @@ fn derivatives_match_central_differences() {
         while checked < 60 {
             let (u, vv) = (rng.range(0.01, 0.99), rng.range(0.01, 0.99));
             // Finite differences need a smooth neighbourhood: skip points near a knot.
-            if uk.iter().any(|k| (k - u).abs() < 3.0 * h) || vk.iter().any(|k| (k - vv).abs() < 3.0 * h) {
+            if uk.iter().any(|k| (k - u).abs() < 3.0 * h)
+                || vk.iter().any(|k| (k - vv).abs() < 3.0 * h)
+            {
                 continue;
             }
             checked += 1;
@@ -203,14 +250,27 @@ fn derivatives_match_central_differences() {
             let dv = (f(u, vv + h) - f(u, vv - h)) / (2.0 * h);
             let duu = (f(u + h, vv) - 2.0 * f(u, vv) + f(u - h, vv)) / (h * h);
             let dvv = (f(u, vv + h) - 2.0 * f(u, vv) + f(u, vv - h)) / (h * h);
-            let duv = (f(u + h, vv + h) - f(u + h, vv - h) - f(u - h, vv + h) + f(u - h, vv - h)) / (4.0 * h * h);
+            let duv = (f(u + h, vv + h) - f(u + h, vv - h) - f(u - h, vv + h) + f(u - h, vv - h))
+                / (4.0 * h * h);
             let scale = 1.0 + d.du.length() + d.dv.length();
-            assert!((d.du - du).length() < 1e-6 * scale, "du {:?} vs {du:?}", d.du);
+            assert!(
+                (d.du - du).length() < 1e-6 * scale,
+                "du {:?} vs {du:?}",
+                d.du
+            );
             assert!((d.dv - dv).length() < 1e-6 * scale, "dv");
             let scale2 = scale + d.duu.length() + d.dvv.length() + d.duv.length();
-            assert!((d.duu - duu).length() < 1e-3 * scale2, "duu {:?} vs {duu:?}", d.duu);
+            assert!(
+                (d.duu - duu).length() < 1e-3 * scale2,
+                "duu {:?} vs {duu:?}",
+                d.duu
+            );
             assert!((d.dvv - dvv).length() < 1e-3 * scale2, "dvv");
-            assert!((d.duv - duv).length() < 1e-3 * scale2, "duv {:?} vs {duv:?}", d.duv);
+            assert!(
+                (d.duv - duv).length() < 1e-3 * scale2,
+                "duv {:?} vs {duv:?}",
+                d.duv
+            );
             let e = s.evaluate(u, vv).unwrap();
             assert_eq!(e.point, d.point);
             assert!((e.normal - d.du.cross(d.dv).normalize()).length() < 1e-12);
@@ -221,7 +281,17 @@ fn derivatives_match_central_differences() {
 /// A trim loop of one rational quadratic full circle (9 points, radius 0.25 about (0.5, 0.5)).
 fn circle_trim_patch() -> Patch {
     let s2 = std::f64::consts::FRAC_1_SQRT_2;
-    let pts = [(1., 0.), (1., 1.), (0., 1.), (-1., 1.), (-1., 0.), (-1., -1.), (0., -1.), (1., -1.), (1., 0.)];
+    let pts = [
+        (1., 0.),
+        (1., 1.),
+        (0., 1.),
+        (-1., 1.),
+        (-1., 0.),
+        (-1., -1.),
+        (0., -1.),
+        (1., -1.),
+        (1., 0.),
+    ];
     let (mut u, mut v, mut w) = (Vec::new(), Vec::new(), Vec::new());
     for (k, &(x, y)) in pts.iter().enumerate() {
         let wt = if k % 2 == 1 { s2 } else { 1.0 };
@@ -247,7 +317,10 @@ fn trim_circle_radius_and_derivative() {
     for k in 0..=400 {
         let t = 4.0 * k as f64 / 400.0;
         let q = c.evaluate(t).unwrap();
-        assert!(((q - centre).length() - 0.25).abs() < 1e-15, "radius at t = {t}");
+        assert!(
+            ((q - centre).length() - 0.25).abs() < 1e-15,
+            "radius at t = {t}"
+        );
         let (q2, d) = c.evaluate_with_derivative(t).unwrap();
         assert_eq!(q, q2);
         // The derivative is tangent (orthogonal to the radius), counter-clockwise.
@@ -262,10 +335,17 @@ fn trim_circle_radius_and_derivative() {
         };
         // One-sided at the creases (double knots): compare only away from them.
         if (t - t.round()).abs() > 2.0 * h {
-            assert!((fd - d).length() < 1e-7 * d.length(), "t = {t}: {d:?} vs {fd:?}");
+            assert!(
+                (fd - d).length() < 1e-7 * d.length(),
+                "t = {t}: {d:?} vs {fd:?}"
+            );
         }
     }
-    assert!(c.evaluate(-0.01).unwrap_err().to_string().starts_with("t = "));
+    assert!(c
+        .evaluate(-0.01)
+        .unwrap_err()
+        .to_string()
+        .starts_with("t = "));
     assert!(c.evaluate(f64::NAN).is_err());
     assert_eq!(c.start(), DVec2::new(0.75, 0.5));
     assert!((c.end() - DVec2::new(0.75, 0.5)).length() < 1e-15);

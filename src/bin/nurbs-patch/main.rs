@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod common;
+mod eval_cmd;
 mod validate_cmd;
 
 /// Validate, evaluate, mesh and draw trimmed NURBS patches in the `nurbs` node attribute form.
@@ -22,6 +23,8 @@ struct Cli {
 enum Command {
     /// Check a patch against every rule; exit 0 valid, 1 invalid, 2 unreadable.
     Validate(validate_cmd::Args),
+    /// Evaluate the surface at (u, v) pairs: prints {"points": [...], "normals": [...]} as JSON.
+    Eval(eval_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,5 +37,6 @@ fn main() -> ExitCode {
     };
     match cli.command {
         Command::Validate(a) => validate_cmd::run(a),
+        Command::Eval(a) => eval_cmd::run(a),
     }
 }
