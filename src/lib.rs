@@ -25,14 +25,18 @@ pub mod basis;
 pub mod curve;
 pub mod diagram;
 pub mod error;
+pub mod export;
 pub mod grid;
 pub mod json;
 pub mod limits;
+pub mod mesh;
 pub mod model;
 pub mod surface;
 pub mod tessellate;
 pub mod trim;
 pub mod validate;
+#[cfg(feature = "wasm")]
+pub mod wasm;
 
 pub use error::{
     Error, EvalError, ParseError, Report, ValidationError, ValidationErrorKind, Warning, WarningKind,
@@ -41,3 +45,6 @@ pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, 
 pub use grid::SurfaceGrid;
 pub use surface::{SurfaceDerivatives, SurfacePoint};
 pub use validate::{validate_json, validate_value};
+pub use mesh::{Mesh, MeshDefect};
+pub use tessellate::{default_tolerance, tessellate, TessellateError, TessellateOptions};
+pub use trim::{CurveParam, FlatLoop, TrimRegion};
