@@ -76,9 +76,23 @@ fn render_mesh(patch: &Patch) -> Result<Pixmap, Box<dyn std::error::Error>> {
     if mesh.indices.is_empty() {
         return Ok(downsample(&big));
     }
-    // View: rotate about z (azimuth), then tilt (elevation); the camera looks along -z'.
-    let rot = DMat3::from_rotation_x(-1.0) * DMat3::from_rotation_z(-0.6);
-    let p: Vec<DVec3> = mesh.positions.iter().map(|q| rot * DVec3::from_array(*q)).collect();
+    // View: from the side the surface faces on average, tilted 50° away from its mean normal.
+    let world: Vec<DVec3> = mesh.positions.iter().map(|q| DVec3::from_array(*q)).collect();
+    let mut mean = DVec3::ZERO;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| world[i as usize]);
+        mean += (b - a).cross(c - a);
+    }
+    let n = mean.try_normalize().unwrap_or(DVec3::Z);
+    let t = n.any_orthonormal_vector();
+    let (tilt, turn) = (50f64.to_radians(), 30f64.to_radians());
+    let side = t * turn.cos() + n.cross(t) * turn.sin();
+    let z = (n * tilt.cos() + side * tilt.sin()).normalize();
+    let up = if z.cross(n).length() > 1e-6 { n } else { DVec3::Y };
+    let x = up.cross(z).try_normalize().unwrap_or(DVec3::X);
+    let y = z.cross(x);
+    let rot = DMat3::from_cols(x, y, z).transpose();
+    let p: Vec<DVec3> = world.iter().map(|q| rot * *q).collect();
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for q in &p {
         lo = lo.min(*q);
@@ -88,7 +102,7 @@ fn render_mesh(patch: &Patch) -> Result<Pixmap, Box<dyn std::error::Error>> {
     let scale = 0.86 * f64::from(s) / ext;
     let centre = 0.5 * (lo + hi);
     let to_px = |q: DVec3| ((f64::from(s) * 0.5 + (q.x - centre.x) * scale) as f32, (f64::from(s) * 0.5 - (q.y - centre.y) * scale) as f32);
-    let light = DVec3::new(-0.4, 0.5, 1.0).normalize();
+    let light = DVec3::new(-0.7, 0.9, 0.45).normalize();
     let kept = Palette::DEFAULT.kept;
     let mut tris: Vec<(f64, [usize; 3])> = mesh
         .indices
@@ -104,7 +118,7 @@ fn render_mesh(patch: &Patch) -> Result<Pixmap, Box<dyn std::error::Error>> {
         let Some(n) = n.try_normalize() else { continue };
         let front = n.z >= 0.0;
         let n = if front { n } else { -n };
-        let shade = 0.35 + 0.65 * n.dot(light).max(0.0);
+        let shade = 0.3 + 0.8 * n.dot(light).max(0.0);
         let (r, g, bl) = if front { (kept.r, kept.g, kept.b) } else { (190, 190, 190) };
         let f = |x: u8| (f64::from(x) * shade).round().clamp(0.0, 255.0) as u8;
         let mut paint = Paint::default();

@@ -486,7 +486,7 @@ pub(crate) fn compose_input(input: &Input<'_>, o: &DiagramOptions) -> Scene {
                 Problem::Gap { from, to, text } => {
                     scene.push(Layer::Problems, true, Shape::Polyline { points: vec![*from, *to], closed: false, line: LineStyle::dashed(p.problem, 1.5, 3.0, 2.0) });
                     for at in [*from, *to] {
-                        scene.push(Layer::Problems, true, Shape::Marker { at: at, kind: MarkerKind::Circle, radius: 7.0, fill: None, line: Some(LineStyle::solid(p.problem, 2.0)) });
+                        scene.push(Layer::Problems, true, Shape::Marker { at, kind: MarkerKind::Circle, radius: 7.0, fill: None, line: Some(LineStyle::solid(p.problem, 2.0)) });
                     }
                     if labels_on {
                         scene.push(Layer::Labels, false, side_label(&vp, *to, text, 0.9 * f, w - m, p.problem));

@@ -62,8 +62,8 @@ fn raw_loops(raw: &RawPatch) -> Vec<LoopInput> {
     for li in 0..nloops {
         let Some(nc) = count(at(&t.ncurves, li), MAX_TRIM_CURVES) else { break };
         let sense = match at(&t.sense, li) {
-            Some(s) if s == 0.0 => Some(Sense::KeepInside),
-            Some(s) if s == 1.0 => Some(Sense::KeepOutside),
+            Some(0.0) => Some(Sense::KeepInside),
+            Some(1.0) => Some(Sense::KeepOutside),
             _ => None,
         };
         let mut curves = Vec::new();

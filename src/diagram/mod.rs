@@ -51,6 +51,9 @@
 //! # Ok(()) }
 //! ```
 
+// `!(x > 0.0)` style tests are meant to reject NaN too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::fmt;
 
 use tiny_skia::Pixmap;

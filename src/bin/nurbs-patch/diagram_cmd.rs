@@ -23,7 +23,7 @@ pub struct Args {
     mesh: bool,
     /// Tessellation tolerance (model units) of the mesh that fills the kept region
     /// [default: about half a pixel].
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Draw the trim control points (size grows with weight) and control polygons (dashed).
     #[arg(long)]
