@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 mod common;
 mod diagram_cmd;
 mod mesh_cmd;
+mod eval_cmd;
 mod validate_cmd;
 
 /// Validate, evaluate, mesh and draw trimmed NURBS patches in the `nurbs` node attribute form.
@@ -39,6 +40,8 @@ enum Command {
     Mesh(mesh_cmd::Args),
     /// Draw the trim diagram (parameter space: kept region, loops, knots) as a PNG.
     Diagram(diagram_cmd::Args),
+    /// Evaluate the surface at (u, v) pairs: prints {"points": [...], "normals": [...]} as JSON.
+    Eval(eval_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -57,5 +60,6 @@ fn main() -> ExitCode {
         Command::Validate(a) => validate_cmd::run(a),
         Command::Mesh(a) => mesh_cmd::run(a),
         Command::Diagram(a) => diagram_cmd::run(a),
+        Command::Eval(a) => eval_cmd::run(a),
     }
 }
