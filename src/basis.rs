@@ -143,6 +143,34 @@ impl KnotVector {
         }
     }
 
+    /// The `order` non-zero basis functions at `t` in span `span` (as
+    /// [`basis_funs`](Self::basis_funs)) into `val[..order]` and their first derivatives into
+    /// `der[..order]`: a cheaper special case of [`ders_basis_funs`](Self::ders_basis_funs) with
+    /// `nders = 1`. Panics if a buffer is shorter than `order` or `span` is not a valid span.
+    ///
+    /// # Examples
+    /// ```
+    /// # fn main() -> Result<(), nurbs_patch::Error> {
+    /// # let patch = nurbs_patch::Patch::from_json(r#"{
+    /// #   "nu": 8, "nv": 2, "uorder": 3, "vorder": 2,
+    /// #   "uknot": [0,0,0,1,2,3,4,4,5,5,5], "vknot": [0,0,1,1],
+    /// #   "P": [0,0,0, 1,0,0, 2,0,0, 3,0,0, 4,0,0, 5,0,0, 6,0,0, 7,0,0,
+    /// #         0,1,0, 1,1,0, 2,1,0, 3,1,0, 4,1,0, 5,1,0, 6,1,0, 7,1,0]
+    /// # }"#)?;
+    /// let u = patch.surface().u_knots();
+    /// let (mut n, mut d) = ([0.0; 3], [0.0; 3]);
+    /// u.basis_funs_ders1(4, 2.5, &mut n, &mut d);
+    /// assert_eq!((n, d), ([0.125, 0.75, 0.125], [-0.5, 0.0, 0.5]));
+    /// # Ok(()) }
+    /// ```
+    pub fn basis_funs_ders1(&self, span: usize, t: f64, val: &mut [f64], der: &mut [f64]) {
+        if self.order <= SMALL {
+            basis_funs_ders1_impl::<SMALL>(&self.knots, self.order - 1, span, t, val, der);
+        } else {
+            basis_funs_ders1_impl::<{ crate::limits::MAX_ORDER }>(&self.knots, self.order - 1, span, t, val, der);
+        }
+    }
+
     /// Basis functions and their derivatives up to `nders` at `t` in span `span`
     /// (Piegl & Tiller A2.3). `out[k * order + j]` is the k-th derivative of basis function
     /// `span - p + j`; `out` must hold `(nders + 1) * order` values (else this panics).
@@ -179,6 +207,43 @@ impl KnotVector {
             );
         }
     }
+}
+
+/// A2.2 and the first derivatives (from the degree p-1 functions of A2.2's last-but-one step),
+/// with scratch arrays of size `M` (`M > p`).
+fn basis_funs_ders1_impl<const M: usize>(k: &[f64], p: usize, span: usize, t: f64, val: &mut [f64], der: &mut [f64]) {
+    let mut left = [0.0f64; M];
+    let mut right = [0.0f64; M];
+    val[0] = 1.0;
+    for j in 1..=p {
+        left[j] = t - k[span + 1 - j];
+        right[j] = k[span + j] - t;
+    }
+    for j in 1..p {
+        let mut saved = 0.0;
+        for r in 0..j {
+            let denom = right[r + 1] + left[j - r];
+            let temp = if denom != 0.0 { val[r] / denom } else { 0.0 };
+            val[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        val[j] = saved;
+    }
+    // Last step (degree p); temp_r = N_{r, p-1} / (U[span+r+1] - U[span+1-p+r]) also gives
+    // N'_{j,p} = p (temp_{j-1} - temp_j).
+    let pf = p as f64;
+    let mut saved = 0.0;
+    let mut prev = 0.0;
+    for r in 0..p {
+        let denom = right[r + 1] + left[p - r];
+        let temp = if denom != 0.0 { val[r] / denom } else { 0.0 };
+        der[r] = pf * (prev - temp);
+        prev = temp;
+        val[r] = saved + right[r + 1] * temp;
+        saved = left[p - r] * temp;
+    }
+    val[p] = saved;
+    der[p] = pf * prev;
 }
 
 /// A2.2 with scratch arrays of size `M` (`M > p`).
@@ -374,6 +439,12 @@ mod tests {
                 kvv.ders_basis_funs(s, t, 2, &mut d);
                 let sum: f64 = b[..o].iter().sum();
                 assert!((sum - 1.0).abs() < 1e-14, "partition of unity at {t}");
+                let (mut v1, mut d1) = ([0.0; 8], [0.0; 8]);
+                kvv.basis_funs_ders1(s, t, &mut v1, &mut d1);
+                for j in 0..o {
+                    assert!((v1[j] - b[j]).abs() < 1e-15);
+                    assert!((d1[j] - d[o + j]).abs() < 1e-12 * (1.0 + d1[j].abs()), "N' at {t}");
+                }
                 let dsum: f64 = d[o..2 * o].iter().sum();
                 assert!(dsum.abs() < 1e-10, "derivatives sum to zero at {t}");
                 for j in 0..o {

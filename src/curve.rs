@@ -30,13 +30,13 @@ impl TrimCurve {
     pub fn point_and_derivative(&self, t: f64) -> (DVec2, DVec2) {
         let p = self.knots.order;
         let span = self.knots.find_span_in(t, self.range.max);
-        let mut d = [0.0; 2 * MAX_ORDER];
-        self.knots.ders_basis_funs(span, t, 1, &mut d);
+        let (mut n, mut d) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        self.knots.basis_funs_ders1(span, t, &mut n, &mut d);
         let (mut a, mut da) = (DVec3::ZERO, DVec3::ZERO);
         for k in 0..p {
             let c = self.ctrl[span + 1 - p + k];
-            a += c * d[k];
-            da += c * d[p + k];
+            a += c * n[k];
+            da += c * d[k];
         }
         let pt = DVec2::new(a.x / a.z, a.y / a.z);
         let der = (DVec2::new(da.x, da.y) - pt * da.z) / a.z;

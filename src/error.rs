@@ -480,6 +480,15 @@ pub enum EvalError {
         /// The length given.
         actual: usize,
     },
+    /// A knot cannot be inserted ([`crate::Patch::insert_knot`]).
+    KnotInsertion {
+        /// `"u"` or `"v"`.
+        parameter: &'static str,
+        /// The knot value given.
+        value: f64,
+        /// Why not, e.g. "must lie strictly inside the knot range (0, 1)".
+        detail: String,
+    },
 }
 
 impl fmt::Display for EvalError {
@@ -496,6 +505,9 @@ impl fmt::Display for EvalError {
             ),
             EvalError::BufferSize { buffer, expected, actual } => {
                 write!(f, "the {buffer} buffer holds {actual} values, {expected} are needed")
+            }
+            EvalError::KnotInsertion { parameter, value, detail } => {
+                write!(f, "cannot insert {parameter} = {value}: it {detail}")
             }
         }
     }

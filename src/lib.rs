@@ -28,6 +28,7 @@ pub mod error;
 pub mod export;
 pub mod grid;
 pub mod json;
+pub mod knots;
 pub mod limits;
 pub mod mesh;
 pub mod model;
@@ -43,6 +44,7 @@ pub use error::{
 };
 pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, TrimCurve, TrimLoop};
 pub use grid::SurfaceGrid;
+pub use knots::Direction;
 pub use surface::{SurfaceDerivatives, SurfacePoint};
 pub use validate::{validate_json, validate_value};
 pub use mesh::{Mesh, MeshDefect};

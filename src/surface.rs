@@ -130,14 +130,38 @@ impl Surface {
     #[must_use]
     pub fn evaluate_unchecked(&self, u: f64, v: f64) -> SurfacePoint {
         let (su, sv) = self.spans(u, v);
-        let mut s = [[DVec3::ZERO; MAX_D + 1]; MAX_D + 1];
-        self.ders_at(su, sv, u, v, 1, &mut s);
-        let normal = self.normal_at(u, v, su, sv, s[1][0], s[0][1]);
-        SurfacePoint {
-            point: s[0][0],
-            du: s[1][0],
-            dv: s[0][1],
-            normal,
+        let (point, du, dv) = self.first_ders(su, sv, u, v);
+        let normal = self.normal_at(u, v, su, sv, du, dv);
+        SurfacePoint { point, du, dv, normal }
+    }
+
+    /// S, dS/du, dS/dv in the given spans (the fast special case of `ders_at` with `nd = 1`).
+    fn first_ders(&self, su: usize, sv: usize, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
+        let (pu, pv) = (self.u.order, self.v.order);
+        let (mut nu, mut du) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        let (mut nv, mut dv) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        self.u.basis_funs_ders1(su, u, &mut nu, &mut du);
+        self.v.basis_funs_ders1(sv, v, &mut nv, &mut dv);
+        let nuc = self.u.count;
+        let (mut a, mut au, mut av) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
+        for l in 0..pv {
+            let row = (sv + 1 - pv + l) * nuc + (su + 1 - pu);
+            let ctrl = &self.ctrl[row..row + pu];
+            let (mut t, mut tu) = (DVec4::ZERO, DVec4::ZERO);
+            for k in 0..pu {
+                t += ctrl[k] * nu[k];
+                tu += ctrl[k] * du[k];
+            }
+            a += t * nv[l];
+            au += tu * nv[l];
+            av += t * dv[l];
+        }
+        if self.rational {
+            let inv = 1.0 / a.w;
+            let s = a.truncate() * inv;
+            (s, (au.truncate() - s * au.w) * inv, (av.truncate() - s * av.w) * inv)
+        } else {
+            (a.truncate(), au.truncate(), av.truncate())
         }
     }
 
@@ -342,6 +366,14 @@ impl Surface {
     ) -> DVec3 {
         let n = du.cross(dv);
         let len = n.length();
+        let hu = self.u.knots[su + 1] - self.u.knots[su];
+        let hv = self.v.knots[sv + 1] - self.v.knots[sv];
+        // Cheap first test with an estimate of the local coordinate scale; only when it fails
+        // is the exact local threshold computed.
+        let m_est = (du.abs().max_element() * hu).max(dv.abs().max_element() * hv);
+        if len.is_finite() && len * hu * hv > 1e-6 * m_est * m_est {
+            return n / len;
+        }
         let thr = self.degenerate_threshold(su, sv);
         if len > thr && len.is_finite() {
             return n / len;

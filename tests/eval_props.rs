@@ -272,7 +272,8 @@ fn derivatives_match_central_differences() {
                 d.duv
             );
             let e = s.evaluate(u, vv).unwrap();
-            assert_eq!(e.point, d.point);
+            assert!((e.point - d.point).length() < 1e-14 * (1.0 + d.point.length()));
+            assert!((e.du - d.du).length() < 1e-12 * scale && (e.dv - d.dv).length() < 1e-12 * scale);
             assert!((e.normal - d.du.cross(d.dv).normalize()).length() < 1e-12);
         }
     }

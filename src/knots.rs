@@ -1,0 +1,136 @@
+//! Knot insertion (Boehm's algorithm; Piegl & Tiller A5.1 applied row by row as in A5.3): adds a
+//! row or column of control points while leaving the surface unchanged — what an editor needs to
+//! refine a patch locally.
+
+use glam::DVec4;
+
+use crate::error::EvalError;
+use crate::model::{KnotVector, Patch, RawPatch};
+
+/// A parametric direction of the surface.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Direction {
+    /// Along u (columns `j` of `P[i * nu + j]`); inserting adds a column (`nu + 1`).
+    U,
+    /// Along v (rows `i`); inserting adds a row (`nv + 1`).
+    V,
+}
+
+impl Direction {
+    fn name(self) -> &'static str {
+        match self {
+            Direction::U => "u",
+            Direction::V => "v",
+        }
+    }
+}
+
+/// Inserts `t` once into one line of control points (`line.len()` = count), homogeneous.
+fn insert_line(line: &[DVec4], k: &[f64], p: usize, span: usize, mult: usize, t: f64) -> Vec<DVec4> {
+    let n = line.len();
+    let mut q = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        let v = if i + p <= span {
+            line[i]
+        } else if i > span - mult {
+            line[i - 1]
+        } else {
+            let a = (t - k[i]) / (k[i + p] - k[i]);
+            line[i] * a + line[i - 1] * (1.0 - a)
+        };
+        q.push(v);
+    }
+    q
+}
+
+impl Patch {
+    /// Inserts the knot `t` once in direction `dir`, returning the refined attribute form: one
+    /// more column (`U`) or row (`V`) of control points, the same surface (to rounding), the
+    /// same trims and active range. Rational patches are refined in homogeneous space, and stay
+    /// `Pw`; polynomial ones stay `P`.
+    ///
+    /// Where the direction had fewer control points than its declared order (D5), the result
+    /// declares the effective order and knots (the surface is the same).
+    ///
+    /// # Errors
+    /// [`EvalError::KnotInsertion`] (naming `u` or `v`) if `t` is not strictly inside the valid
+    /// knot range, or is already a knot of multiplicity equal to the degree (another copy would
+    /// leave the surface as is but make it discontinuous there).
+    ///
+    /// # Examples
+    /// ```
+    /// # fn main() -> Result<(), nurbs_patch::Error> {
+    /// use nurbs_patch::{knots::Direction, Patch};
+    /// let patch = Patch::from_json(r#"{
+    ///     "nu": 3, "nv": 2, "uorder": 3, "vorder": 2,
+    ///     "uknot": [0, 0, 0, 1, 1, 1], "vknot": [0, 0, 1, 1],
+    ///     "P": [0,0,0, 1,0,2, 2,0,0,  0,1,0, 1,1,2, 2,1,0]
+    /// }"#)?;
+    /// let raw = patch.insert_knot(Direction::U, 0.5)?;
+    /// assert_eq!(raw.nu, Some(4.0));
+    /// assert_eq!(raw.uknot.as_deref(), Some(&[0.0, 0.0, 0.0, 0.5, 1.0, 1.0, 1.0][..]));
+    /// let refined = Patch::from_raw(raw)?;
+    /// let (a, b) = (patch.evaluate(0.3, 0.7)?.point, refined.evaluate(0.3, 0.7)?.point);
+    /// assert!((a - b).length() < 1e-15);
+    /// # Ok(()) }
+    /// ```
+    pub fn insert_knot(&self, dir: Direction, t: f64) -> Result<RawPatch, EvalError> {
+        let s = &self.surface;
+        let kv: &KnotVector = match dir {
+            Direction::U => &s.u,
+            Direction::V => &s.v,
+        };
+        let p = kv.order - 1;
+        let k = &kv.knots;
+        let r = kv.valid_range();
+        let fail = |detail: String| EvalError::KnotInsertion { parameter: dir.name(), value: t, detail };
+        if !(t > r.min && t < r.max) {
+            return Err(fail(format!("must lie strictly inside the knot range ({}, {})", r.min, r.max)));
+        }
+        let mult = k.iter().filter(|&&x| x == t).count();
+        if mult >= p {
+            return Err(fail(format!("is already a knot of multiplicity {mult}, the degree")));
+        }
+        let span = kv.find_span(t);
+        let mut knots = Vec::with_capacity(k.len() + 1);
+        knots.extend_from_slice(&k[..=span]);
+        knots.push(t);
+        knots.extend_from_slice(&k[span + 1..]);
+
+        let (nu, nv) = (s.u.count, s.v.count);
+        let ctrl: Vec<DVec4> = match dir {
+            Direction::U => s.ctrl.chunks(nu).flat_map(|row| insert_line(row, k, p, span, mult, t)).collect(),
+            Direction::V => {
+                let cols: Vec<Vec<DVec4>> = (0..nu)
+                    .map(|j| {
+                        let col: Vec<DVec4> = (0..nv).map(|i| s.ctrl[i * nu + j]).collect();
+                        insert_line(&col, k, p, span, mult, t)
+                    })
+                    .collect();
+                (0..=nv).flat_map(|i| cols.iter().map(move |c| c[i])).collect()
+            }
+        };
+
+        let mut raw = self.raw.clone();
+        match dir {
+            Direction::U => {
+                raw.nu = Some((nu + 1) as f64);
+                raw.uorder = Some(kv.order as f64);
+                raw.uknot = Some(knots);
+            }
+            Direction::V => {
+                raw.nv = Some((nv + 1) as f64);
+                raw.vorder = Some(kv.order as f64);
+                raw.vknot = Some(knots);
+            }
+        }
+        if s.rational {
+            raw.p = None;
+            raw.pw = Some(ctrl.iter().flat_map(|c| c.to_array()).collect());
+        } else {
+            raw.pw = None;
+            raw.p = Some(ctrl.iter().flat_map(|c| [c.x / c.w, c.y / c.w, c.z / c.w]).collect());
+        }
+        Ok(raw)
+    }
+}
