@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Core and binding tests in WebAssembly under Node (wasm-bindgen-test; tests/wasm.rs). Only that
+# test target: other test files read fixture files or spawn the CLI, which wasm cannot do.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SKIP_CHROMIUM=1 bash scripts/setup.sh
+CARGO_TARGET_DIR="$PWD/target/wasm-test" \
+  cargo test --target wasm32-unknown-unknown --no-default-features --features wasm --test wasm

@@ -1,0 +1,121 @@
+//! Core and binding tests compiled to WebAssembly and run under Node by wasm-bindgen-test
+//! (`scripts/test-wasm.sh`: `cargo test --target wasm32-unknown-unknown --no-default-features
+//! --features wasm --test wasm`). Expected values are closed forms, not the code's own output.
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
+use nurbs_patch::wasm::{validate, NurbsPatch};
+use nurbs_patch::Patch;
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+const BILINEAR: &str = r#"{"nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+    "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1], "P": [0,0,0, 1,0,0, 0,1,0, 1,1,1]}"#;
+
+fn get(o: &JsValue, key: &str) -> JsValue {
+    Reflect::get(o, &JsValue::from_str(key)).unwrap()
+}
+
+fn numbers(o: &JsValue) -> Vec<f64> {
+    Array::from(o).iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn set(o: &JsValue, key: &str, v: impl Into<JsValue>) {
+    Reflect::set(o, &JsValue::from_str(key), &v.into()).unwrap();
+}
+
+fn bilinear_object() -> JsValue {
+    js_sys::JSON::parse(BILINEAR).unwrap()
+}
+
+#[wasm_bindgen_test]
+fn core_bilinear_point_and_normal() {
+    // S(u, v) = (u, v, uv): dS/du = (1, 0, v), dS/dv = (0, 1, u), normal ~ (-v, -u, 1).
+    let patch = Patch::from_json(BILINEAR).unwrap();
+    let p = patch.surface().evaluate(0.25, 0.5).unwrap();
+    assert!((p.point - glam::DVec3::new(0.25, 0.5, 0.125)).length() < 1e-15);
+    let n = glam::DVec3::new(-0.5, -0.25, 1.0).normalize();
+    assert!((p.normal - n).length() < 1e-15);
+}
+
+#[wasm_bindgen_test]
+fn core_rational_quarter_circle() {
+    // A rational quadratic arc with middle weight sqrt(1/2) lies on the unit circle.
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let json = format!(
+        r#"{{"nu": 3, "nv": 2, "uorder": 3, "vorder": 2, "uknot": [0,0,0,1,1,1], "vknot": [0,0,1,1],
+        "Pw": [1,0,0,1, {h},{h},0,{h}, 0,1,0,1, 1,0,2,1, {h},{h},{},{h}, 0,1,2,1]}}"#,
+        2.0 * h
+    );
+    let patch = Patch::from_json(&json).unwrap();
+    for k in 0..=20 {
+        let p = patch.surface().evaluate(f64::from(k) / 20.0, 0.5).unwrap().point;
+        assert!((p.x.hypot(p.y) - 1.0).abs() < 1e-14, "radius at {k}");
+        assert!((p.z - 1.0).abs() < 1e-14);
+    }
+}
+
+#[wasm_bindgen_test]
+fn core_validation_names_attribute() {
+    let bad = BILINEAR.replace("\"uknot\": [0, 0, 1, 1]", "\"uknot\": [0, 0, 1]");
+    let report = nurbs_patch::validate_json(&bad).unwrap();
+    assert!(report.errors.iter().any(|e| e.attribute == "uknot"), "{report}");
+}
+
+#[wasm_bindgen_test]
+fn binding_reads_objects_and_typed_arrays() {
+    let obj = bilinear_object();
+    set(&obj, "P", Float32Array::new_from_slice(&[0., 0., 0., 1., 0., 0., 0., 1., 0., 1., 1., 1.]));
+    set(&obj, "uknot", Float64Array::new_from_slice(&[0., 0., 1., 1.]));
+    let patch = NurbsPatch::from_json(&obj).unwrap();
+    let s = patch.evaluate(&0.5.into(), &0.75.into()).unwrap();
+    assert_eq!(numbers(&get(&s, "point")), vec![0.5, 0.75, 0.375]);
+    assert_eq!(numbers(&get(&s, "du")), vec![1.0, 0.0, 0.75]);
+}
+
+#[wasm_bindgen_test]
+fn binding_errors_name_attributes_and_nan_survives() {
+    let obj = bilinear_object();
+    let p: Array = get(&obj, "P").unchecked_into();
+    p.set(4, JsValue::from_f64(f64::NAN));
+    let err = NurbsPatch::from_json(&obj).err().expect("NaN must be rejected");
+    assert!(err.is_instance_of::<js_sys::Error>());
+    let first = Array::from(&get(&err, "errors")).get(0);
+    assert_eq!(get(&first, "attribute").as_string().as_deref(), Some("P"));
+    assert_eq!(get(&first, "index").as_f64(), Some(4.0));
+
+    // A count claiming a huge array, and an array claiming 1e9 elements: errors, no allocation.
+    let obj = bilinear_object();
+    set(&obj, "nu", 1e9);
+    set(&obj, "vknot", Array::new_with_length(1_000_000_000));
+    let report = validate(&obj);
+    assert_eq!(get(&report, "valid").as_bool(), Some(false));
+    let attrs: Vec<String> = Array::from(&get(&report, "errors"))
+        .iter()
+        .map(|e| get(&e, "attribute").as_string().unwrap())
+        .collect();
+    assert!(attrs.contains(&"nu".to_string()) && attrs.contains(&"vknot".to_string()), "{attrs:?}");
+
+    for junk in [JsValue::NULL, JsValue::UNDEFINED, JsValue::from_f64(1.0), Object::new().into()] {
+        let err = NurbsPatch::from_json(&junk).err().expect("junk must be rejected");
+        assert!(err.is_instance_of::<js_sys::Error>());
+    }
+}
+
+#[wasm_bindgen_test]
+fn binding_tessellates_the_plane_exactly() {
+    let patch = NurbsPatch::from_json(&bilinear_object()).unwrap();
+    let opts: JsValue = Object::new().into();
+    set(&opts, "tolerance", 1e-3);
+    let mesh = patch.tessellate(&opts).unwrap();
+    let pos = get(&mesh, "positions64").dyn_into::<Float64Array>().unwrap().to_vec();
+    let idx = get(&mesh, "indices").dyn_into::<js_sys::Uint32Array>().unwrap().to_vec();
+    assert!(!idx.is_empty() && idx.len() % 3 == 0);
+    for v in pos.chunks(3) {
+        // Every vertex lies on z = x y.
+        assert!((v[2] - v[0] * v[1]).abs() < 1e-14);
+    }
+    set(&opts, "tolerance", 0.0);
+    let err = patch.tessellate(&opts).err().unwrap();
+    assert!(get(&err, "message").as_string().unwrap().contains("tolerance"));
+}
