@@ -7,10 +7,11 @@
 
 mod from_js;
 
-use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array};
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use crate::error::{Report, ValidationError, Warning};
+use crate::diagram::{DiagramError, DiagramOptions};
 use crate::mesh::Mesh;
 use crate::model::Patch;
 use crate::tessellate::{TessellateError, TessellateOptions};
@@ -394,5 +395,75 @@ impl NurbsPatch {
         let opts = tessellate_options(options)?;
         let mesh = crate::tessellate::tessellate(&self.patch, &opts).map_err(|e| tessellate_error(&e))?;
         Ok(mesh_object(&mesh))
+    }
+}
+
+/// Largest side of a trim diagram drawn from JavaScript (a 4096² RGBA image is 64 MiB).
+pub const MAX_DIAGRAM_SIZE: u32 = 4096;
+
+/// Reads `{width?, height?, mesh?, controlPoints?, labels?, legend?, tolerance?}`.
+fn diagram_options(options: &JsValue) -> Result<DiagramOptions, JsValue> {
+    let known = ["width", "height", "mesh", "controlPoints", "labels", "legend", "tolerance"];
+    let mut out = DiagramOptions::DEFAULT.with_size(512, 512);
+    for (key, val) in option_entries(options, &known)? {
+        match key.as_str() {
+            "width" | "height" => {
+                let n = option_number(&key, &val)?;
+                if !(n >= 1.0 && n.fract() == 0.0 && n <= f64::from(MAX_DIAGRAM_SIZE)) {
+                    return Err(simple_error(
+                        Some(&key),
+                        "BadSize",
+                        &format!("{key}: must be an integer in 1..={MAX_DIAGRAM_SIZE}, got {n}"),
+                    ));
+                }
+                if key == "width" {
+                    out.width = n as u32;
+                } else {
+                    out.height = n as u32;
+                }
+            }
+            "tolerance" => out.tolerance = Some(option_number(&key, &val)?),
+            _ => {
+                let Some(on) = val.as_bool() else {
+                    return Err(simple_error(
+                        Some(&key),
+                        "WrongType",
+                        &format!("{key}: expected a boolean, got {}", type_phrase(&val)),
+                    ));
+                };
+                match key.as_str() {
+                    "mesh" => out.layers.mesh = on,
+                    "controlPoints" => {
+                        out.layers.control_points = on;
+                        out.layers.control_polygons = on;
+                    }
+                    "labels" => out.layers.labels = on,
+                    _ => out.layers.legend = on,
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn diagram_error(e: &DiagramError) -> JsValue {
+    let (attr, kind) = match e {
+        DiagramError::BadSize { width, .. } if *width == 0 || *width > MAX_DIAGRAM_SIZE => ("width", "BadSize"),
+        DiagramError::BadSize { .. } => ("height", "BadSize"),
+        DiagramError::BadOption { option, .. } => (*option, "BadOption"),
+        _ => ("trimDiagramPng", "Internal"),
+    };
+    simple_error(Some(attr), kind, &e.to_string())
+}
+
+#[wasm_bindgen]
+impl NurbsPatch {
+    /// The trim diagram (parameter space: active range, knot lines, loops, kept region) as PNG
+    /// bytes. Throws an `Error` naming a bad option.
+    #[wasm_bindgen(js_name = trimDiagramPng)]
+    pub fn trim_diagram_png(&self, options: &JsValue) -> Result<Uint8Array, JsValue> {
+        let opts = diagram_options(options)?;
+        let png = crate::diagram::render_png(&self.patch, &opts).map_err(|e| diagram_error(&e))?;
+        Ok(Uint8Array::new_from_slice(&png))
     }
 }
