@@ -184,11 +184,18 @@ fn legend_entries(input: &Input<'_>, o: &DiagramOptions, extent_shown: bool) -> 
             text: "outside the active range".into(),
         });
     }
-    if l.loops {
-        e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.keep_loop, 2.5)), text: "loop, sense 0: keeps inside".into() });
-        e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.hole_loop, 2.5)), text: "loop, sense 1: hole".into() });
+    let has = |s: Sense| input.loops.iter().any(|lp| lp.sense == Some(s));
+    if l.loops && !input.loops.is_empty() {
+        if has(Sense::KeepInside) {
+            e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.keep_loop, 2.5)), text: "loop, sense 0: keeps inside".into() });
+        }
+        if has(Sense::KeepOutside) {
+            e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.hole_loop, 2.5)), text: "loop, sense 1: hole".into() });
+        }
         e.push(LegendEntry { swatch: Swatch::Arrow(p.text), text: "direction".into() });
         e.push(LegendEntry { swatch: Swatch::Marker(MarkerKind::Circle, p.text), text: "start".into() });
+    } else if l.loops {
+        e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.text.with_alpha(0), 1.0)), text: "no trim loops".into() });
     }
     if l.knots {
         e.push(LegendEntry { swatch: Swatch::Line(LineStyle::solid(p.knot, 2.0)), text: "knots (thicker: repeated)".into() });
