@@ -273,7 +273,7 @@ fn every_example_draws_with_every_layer_and_size() {
 
 #[test]
 fn invalid_patch_marks_its_problems() {
-    let text = std::fs::read_to_string(root().join("examples/invalid/gap-and-crossing.json")).expect("read");
+    let text = std::fs::read_to_string(root().join("examples/invalid/unclosed-loop.json")).expect("read");
     let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
     assert!(Patch::from_raw(raw.clone()).is_err());
     let o = DiagramOptions::DEFAULT;
@@ -335,9 +335,9 @@ fn golden_images() {
     }
     let control = o.with_layers(Layers::DEFAULT.with_control(true).with_mesh(true));
     check_golden("islands-control-mesh", &render_diagram(&example("islands"), &control).expect("render"));
-    let text = std::fs::read_to_string(root().join("examples/invalid/gap-and-crossing.json")).expect("read");
+    let text = std::fs::read_to_string(root().join("examples/invalid/unclosed-loop.json")).expect("read");
     let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
-    check_golden("invalid-gap-and-crossing", &render_raw_diagram(&raw, &o).expect("render"));
+    check_golden("invalid-unclosed-loop", &render_raw_diagram(&raw, &o).expect("render"));
     let text = std::fs::read_to_string(root().join("examples/invalid/self-crossing.json")).expect("read");
     let (raw, _) = json::raw_from_json_str(&text).expect("JSON");
     check_golden("invalid-self-crossing", &render_raw_diagram(&raw, &o).expect("render"));
