@@ -26,7 +26,9 @@ pub mod curve;
 pub mod diagram;
 pub mod error;
 pub mod export;
+pub mod grid;
 pub mod json;
+pub mod knots;
 pub mod limits;
 pub mod mesh;
 pub mod model;
@@ -41,6 +43,8 @@ pub use error::{
     Error, EvalError, ParseError, Report, ValidationError, ValidationErrorKind, Warning, WarningKind,
 };
 pub use model::{Interval, KnotVector, Patch, RawPatch, RawTrim, Sense, Surface, TrimCurve, TrimLoop};
+pub use grid::SurfaceGrid;
+pub use knots::Direction;
 pub use surface::{SurfaceDerivatives, SurfacePoint};
 pub use validate::{validate_json, validate_value};
 pub use mesh::{Mesh, MeshDefect};
