@@ -480,6 +480,13 @@ pub enum EvalError {
         /// The length given.
         actual: usize,
     },
+    /// A grid so large that its flat buffer length `3 * us * vs` overflows `usize`.
+    TooManyPoints {
+        /// Number of u values.
+        us: usize,
+        /// Number of v values.
+        vs: usize,
+    },
     /// A knot cannot be inserted ([`crate::Patch::insert_knot`]).
     KnotInsertion {
         /// `"u"` or `"v"`.
@@ -505,6 +512,9 @@ impl fmt::Display for EvalError {
             ),
             EvalError::BufferSize { buffer, expected, actual } => {
                 write!(f, "the {buffer} buffer holds {actual} values, {expected} are needed")
+            }
+            EvalError::TooManyPoints { us, vs } => {
+                write!(f, "a grid of {us} x {vs} points is too large to address")
             }
             EvalError::KnotInsertion { parameter, value, detail } => {
                 write!(f, "cannot insert {parameter} = {value}: it {detail}")

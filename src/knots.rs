@@ -133,4 +133,20 @@ impl Patch {
         }
         Ok(raw)
     }
+
+    /// [`insert_knot`](Self::insert_knot) along u (adds a column of control points).
+    ///
+    /// # Errors
+    /// As [`insert_knot`](Self::insert_knot).
+    pub fn insert_knot_u(&self, u: f64) -> Result<RawPatch, EvalError> {
+        self.insert_knot(Direction::U, u)
+    }
+
+    /// [`insert_knot`](Self::insert_knot) along v (adds a row of control points).
+    ///
+    /// # Errors
+    /// As [`insert_knot`](Self::insert_knot).
+    pub fn insert_knot_v(&self, v: f64) -> Result<RawPatch, EvalError> {
+        self.insert_knot(Direction::V, v)
+    }
 }

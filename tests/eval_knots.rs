@@ -45,6 +45,8 @@ fn insertion_preserves_the_surface() {
         let a = patch(&wavy(rational));
         for (dir, t) in [(Direction::U, 0.1), (Direction::U, 0.4), (Direction::U, 0.75), (Direction::V, 0.2), (Direction::V, -0.5), (Direction::V, 1.9)] {
             let raw = a.insert_knot(dir, t).unwrap();
+            let same = if dir == Direction::U { a.insert_knot_u(t) } else { a.insert_knot_v(t) };
+            assert_eq!(same.unwrap(), raw);
             let b = Patch::from_raw(raw).unwrap_or_else(|r| panic!("refined patch invalid: {r}"));
             assert_eq!(b.surface().is_rational(), rational);
             let (na, nb) = match dir {

@@ -132,6 +132,15 @@ fn check_params(name: &'static str, ts: &[f64], r: crate::Interval) -> Result<()
     Ok(())
 }
 
+/// `us.len() * vs.len()`, or [`EvalError::TooManyPoints`] when `3 *` that overflows `usize`
+/// (possible on 32-bit targets such as WASM).
+fn grid_len(us: &[f64], vs: &[f64]) -> Result<usize, EvalError> {
+    match us.len().checked_mul(vs.len()).and_then(|n| n.checked_mul(3)) {
+        Some(n) => Ok(n / 3),
+        None => Err(EvalError::TooManyPoints { us: us.len(), vs: vs.len() }),
+    }
+}
+
 fn check_len(buffer: &'static str, expected: usize, actual: usize) -> Result<(), EvalError> {
     if expected != actual {
         return Err(EvalError::BufferSize {
@@ -180,8 +189,9 @@ impl<'a> SurfaceGrid<'a> {
     ///
     /// # Errors
     /// [`EvalError::OutOfRange`] naming `u` or `v` for the first value outside the active range
-    /// (or NaN).
+    /// (or NaN); [`EvalError::TooManyPoints`] if `3 * us.len() * vs.len()` overflows `usize`.
     pub fn new(surface: &'a Surface, us: &[f64], vs: &[f64]) -> Result<Self, EvalError> {
+        grid_len(us, vs)?;
         check_params("u", us, surface.u_range())?;
         check_params("v", vs, surface.v_range())?;
         Ok(SurfaceGrid {
@@ -411,7 +421,7 @@ impl Surface {
         points: &mut [DVec3],
         normals: Option<&mut [DVec3]>,
     ) -> Result<(), EvalError> {
-        let n = us.len() * vs.len();
+        let n = grid_len(us, vs)?;
         check_len("points", n, points.len())?;
         if let Some(nr) = normals.as_deref() {
             check_len("normals", n, nr.len())?;
@@ -435,7 +445,7 @@ impl Surface {
         points: &mut [f64],
         normals: Option<&mut [f64]>,
     ) -> Result<(), EvalError> {
-        let n = 3 * us.len() * vs.len();
+        let n = 3 * grid_len(us, vs)?;
         check_len("points", n, points.len())?;
         if let Some(nr) = normals.as_deref() {
             check_len("normals", n, nr.len())?;
