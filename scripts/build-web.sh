@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the editor into web/dist/ (index.html + pkg/): cargo (wasm32, profile web-release) and the
-# pinned wasm-bindgen CLI, no trunk. wasm-opt (npm binaryen) runs when scripts/tools provides it
-# and WASM_OPT != 0.
+# pinned wasm-bindgen CLI, no trunk. WASM_OPT=1 adds wasm-opt -O2 (npm binaryen from scripts/tools;
+# off by default: binaryen.js needs minutes for this 7 MB module on a loaded 2-core machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PROFILE=web-release
@@ -11,8 +11,16 @@ rm -rf web/dist
 mkdir -p web/dist/pkg
 wasm-bindgen --target web --no-typescript --out-dir web/dist/pkg "$WASM"
 OUT=web/dist/pkg/nurbs_patch_editor_bg.wasm
-if [ "${WASM_OPT:-1}" != 0 ] && [ -x scripts/tools/node_modules/.bin/wasm-opt ]; then
-  scripts/tools/node_modules/.bin/wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int "$OUT" -o "$OUT.opt" && mv "$OUT.opt" "$OUT"
+if [ "${WASM_OPT:-0}" = 1 ]; then
+  # npm binaryen (scripts/tools, shared with build-pkg.sh); Debian's binaryen breaks the output.
+  TOOLS=scripts/tools
+  if ! [ -x "$TOOLS/node_modules/.bin/wasm-opt" ] || ! cmp -s "$TOOLS/package-lock.json" "$TOOLS/node_modules/.ci-stamp"; then
+    (cd "$TOOLS" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.ci-stamp)
+  fi
+  "$TOOLS/node_modules/.bin/wasm-opt" -O2 --enable-bulk-memory --enable-sign-ext \
+    --enable-mutable-globals --enable-nontrapping-float-to-int --enable-multivalue \
+    --enable-reference-types "$OUT" -o "$OUT.opt"
+  mv "$OUT.opt" "$OUT"
 fi
 cp web/index.html web/dist/index.html
 echo "web/dist: $(du -h "$OUT" | cut -f1) wasm ($(gzip -c "$OUT" | wc -c | awk '{printf "%.0f KB", $1/1024}') gzip)"

@@ -234,6 +234,39 @@ try {
   console.log(`     10x10, 3 loops, default tolerance: ${s.triangles} triangles; re-mesh median ${med(remesh).toFixed(2)} ms (max ${Math.max(...remesh).toFixed(2)}), UI frame incl. re-mesh median ${med(frame).toFixed(2)} ms (max ${Math.max(...frame).toFixed(2)}) [SwiftShader, shared machine; figures only, not asserted]`);
   await shot('08-10x10-after-drag.png');
 
+  // ---- the File menu: downloads (save JSON, OBJ, GLB, PNG) and opening a file ----
+  async function openMenu(menu, item) {
+    await settle();
+    const f0 = (await state()).frame;
+    await page.mouse.click(...center((await state()).rects[menu]));
+    // A fresh frame with the menu open (the global of an idle app can be stale).
+    await page.waitForFunction(([n, f]) => window.__nurbsEditor.frame >= f + 2 && window.__nurbsEditor.rects[n], [item, f0], { timeout: 5000 });
+    await page.waitForTimeout(100);
+    return (await state()).rects[item];
+  }
+  async function download(item) {
+    const rect = await openMenu('menu_file', item);
+    await shot(`menu-${item}.png`);
+    const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.mouse.click(...center(rect))]);
+    await settle();
+    return { name: dl.suggestedFilename(), bytes: fs.readFileSync(await dl.path()) };
+  }
+  s = await state();
+  const saved = await download('file_save');
+  const doc = JSON.parse(saved.bytes.toString('utf8'));
+  check(saved.name === 'patch.json' && doc.nu * doc.nv === s.points.length && doc['trimcurves.nloops'] === s.senses.length,
+    `Save JSON downloaded the document (${saved.name}: nu ${doc.nu} x nv ${doc.nv}, ${doc['trimcurves.nloops']} loops)`);
+  const obj = (await download('file_obj')).bytes.toString('utf8');
+  const nv = obj.split('\n').filter((l) => l.startsWith('v ')).length;
+  const nf = obj.split('\n').filter((l) => l.startsWith('f ')).length;
+  check(nv === s.vertices && nf === s.triangles, `OBJ export: ${nv} vertices, ${nf} faces (app: ${s.vertices}, ${s.triangles})`);
+  const glb = (await download('file_glb')).bytes;
+  check(glb.subarray(0, 4).toString('latin1') === 'glTF', `GLB export starts with glTF (${glb.length} bytes)`);
+  const png = (await download('file_png')).bytes;
+  const pimg = PNG.sync.read(png);
+  check(pimg.width === 1024 && pimg.height === 1024, `PNG diagram export: ${pimg.width}x${pimg.height}`);
+  fs.writeFileSync(path.join(artifacts, '09-exported-diagram.png'), png);
+
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {
   check(false, `exception: ${e.stack ?? e}`);

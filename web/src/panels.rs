@@ -13,29 +13,30 @@ use crate::EXAMPLES;
 /// The top menu bar.
 pub fn menu_bar(ui: &mut Ui, app: &mut EditorApp, cmds: &mut Vec<Command>) {
     egui::MenuBar::new().ui(ui, |ui| {
+        let rects = &mut app.rects;
+        let valid = app.editor.patch().is_some();
         let r = ui.menu_button("File", |ui| {
-            if ui.button("Open JSON…").clicked() {
-                cmds.push(Command::Open);
-            }
-            if ui.button("Save JSON").clicked() {
-                cmds.push(Command::SaveJson);
-            }
+            let mut item = |ui: &mut Ui, name: &str, text: &str, enabled: bool, cmd: Command| {
+                let r = ui.add_enabled(enabled, egui::Button::new(text));
+                rects.insert(name.into(), r.rect);
+                if r.clicked() {
+                    cmds.push(cmd);
+                }
+            };
+            item(ui, "file_open", "Open JSON…", true, Command::Open);
+            item(ui, "file_save", "Save JSON", true, Command::SaveJson);
             ui.separator();
-            let valid = app.editor.patch().is_some();
-            if ui.add_enabled(valid, egui::Button::new("Export mesh (OBJ)")).clicked() {
-                cmds.push(Command::ExportObj);
-            }
-            if ui.add_enabled(valid, egui::Button::new("Export mesh (GLB)")).clicked() {
-                cmds.push(Command::ExportGlb);
-            }
-            if ui.add_enabled(valid, egui::Button::new("Export diagram (PNG)")).clicked() {
-                cmds.push(Command::ExportPng);
-            }
+            item(ui, "file_obj", "Export mesh (OBJ)", valid, Command::ExportObj);
+            item(ui, "file_glb", "Export mesh (GLB)", valid, Command::ExportGlb);
+            item(ui, "file_png", "Export diagram (PNG)", valid, Command::ExportPng);
         });
         app.rects.insert("menu_file".into(), r.response.rect);
+        let rects = &mut app.rects;
         let r = ui.menu_button("Examples", |ui| {
             for (name, _) in EXAMPLES {
-                if ui.button(*name).clicked() {
+                let r = ui.button(*name);
+                rects.insert(format!("example_{name}"), r.rect);
+                if r.clicked() {
                     cmds.push(Command::LoadExample((*name).to_string()));
                 }
             }

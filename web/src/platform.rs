@@ -12,6 +12,7 @@ mod imp {
 
     thread_local! {
         static OPENED: Rc<RefCell<Vec<(String, String)>>> = Rc::new(RefCell::new(Vec::new()));
+        static LAST_URL: RefCell<Option<String>> = const { RefCell::new(None) };
     }
 
     /// Shows the browser's file picker; the chosen file arrives through [`take_opened`].
@@ -85,7 +86,10 @@ mod imp {
             a.click();
             a.remove();
         }
-        let _ = web_sys::Url::revoke_object_url(&url);
+        // Revoking at once can cancel the download: revoke the previous one instead.
+        if let Some(old) = LAST_URL.with(|u| u.replace(Some(url))) {
+            let _ = web_sys::Url::revoke_object_url(&old);
+        }
     }
 
     /// Writes the app's state (JSON text) to `window.__nurbsEditor`.
