@@ -221,7 +221,7 @@ def invalid_fixtures():
     for label, v, kind in [("4.5", 4.5, "NotAnInteger"), ("negative", -5, "TooSmall"), ("1", 1, "TooSmall"),
                            ("0", 0, "TooSmall"), ("string", "4", "WrongType"), ("true", True, "WrongType"),
                            ("array", [4], "WrongType"), ("object", {"n": 4}, "WrongType"),
-                           ("1e9", 1e9, "LimitExceeded"), ("1e300", 1e300, "LimitExceeded")]:
+                           ("1e9", 1e9, "LimitExceeded"), ("1e300", 1e300, "NumberTooLarge")]:
         yield f"nu-{label}", edit(B, nu=v), "nu", None, kind
     yield "nu-missing", edit(B, nu=None), "nu", None, "Missing"
     yield "nu-null", B | {"nu": None}, "nu", None, "WrongType"

@@ -56,6 +56,11 @@ pub fn is_scalar_attribute(name: &str) -> bool {
     )
 }
 
+/// Whether an array attribute holds counts (integers), one per loop or per curve.
+fn is_count_array(name: &str) -> bool {
+    matches!(name, "trimcurves.ncurves" | "trimcurves.n" | "trimcurves.order" | "trimcurves.sense")
+}
+
 /// Marks a number literal that overflows `f64` (e.g. `1e999`): [`raw_from_json_str`] rewrites
 /// such literals into strings with this prefix so that the parser accepts them and the error can
 /// name the attribute.
@@ -193,7 +198,9 @@ impl<'de> Visitor<'de> for DocSeed<'_> {
         visit_i64: i64 => "a number",
         visit_u64: u64 => "a number",
         visit_f64: f64 => "a number",
-        visit_str: &str => "a string",
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<DocResult, E> {
+        Ok(Err(if v.starts_with(OVERFLOW_MARK) { "a number" } else { "a string" }))
     }
     fn visit_unit<E: de::Error>(self) -> Result<DocResult, E> {
         Ok(Err("null"))
@@ -489,6 +496,7 @@ fn store(raw: &mut RawPatch, name: &'static str, field: Field, errors: &mut Vec<
                     Other::Array => {
                         wrong("a number (arrays are flat: no nested arrays)", o.phrase())
                     }
+                    o if is_count_array(name) => wrong("an integer", o.phrase()),
                     o => wrong("a number", o.phrase()),
                 };
                 errors.push(ValidationError::new(name, Some(i), kind));
@@ -572,19 +580,23 @@ pub fn suggest(key: &str) -> Option<&'static str> {
     for name in ATTRIBUTE_NAMES {
         let mut d = levenshtein(&lower, &name.to_ascii_lowercase());
         if let Some(short) = name.strip_prefix("trimcurves.") {
-            let key_short = lower
-                .strip_prefix("trimcurves")
-                .map(|s| s.trim_start_matches(['.', '_', ':', '/']))
-                .unwrap_or(&lower);
-            d = d.min(levenshtein(key_short, short) + usize::from(key_short == lower));
+            // `nloops`, `trim.nloops`, `trimcurves_nloops`: compare the part after the prefix.
+            let (prefix, key_short) = match lower.rsplit_once(['.', '_', ':', '/']) {
+                Some((p, k)) if p.starts_with("trim") => (p, k),
+                _ => ("", lower.as_str()),
+            };
+            d = d.min(levenshtein(key_short, short) + usize::from(prefix != "trimcurves"));
         }
         if best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, name));
         }
     }
     let (d, name) = best?;
-    let allowed = (name.len().max(key.len()) / 3).max(2);
-    (d <= allowed).then_some(name)
+    // About one edit per three characters, and never a name that shares nothing with the key
+    // (`x` is not a typo of `P`).
+    let allowed = (name.len().max(key.len()) / 3).max(1);
+    let shared = name.len().min(key.len()) > d || name.eq_ignore_ascii_case(key);
+    (d <= allowed && shared).then_some(name)
 }
 
 fn levenshtein(a: &str, b: &str) -> usize {
@@ -727,6 +739,11 @@ mod tests {
         assert_eq!(suggest("PW"), Some("Pw"));
         assert_eq!(suggest("U_ORDER"), Some("uorder"));
         assert_eq!(suggest("colour"), None);
+        assert_eq!(suggest("x"), None);
+        assert_eq!(suggest("nx"), Some("nu"));
+        assert_eq!(suggest("trim.nloops"), Some("trimcurves.nloops"));
+        assert_eq!(suggest("vknots"), Some("vknot"));
+        assert_eq!(suggest("u_min"), Some("umin"));
     }
 
     #[test]

@@ -208,8 +208,7 @@ impl Validator {
         min: usize,
         max: usize,
     ) -> Option<usize> {
-        if !value.is_finite() {
-            self.err(attr, index, K::NotFinite);
+        if !self.number(attr, index, value) {
             return None;
         }
         if value.fract() != 0.0 {

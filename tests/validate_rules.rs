@@ -75,7 +75,7 @@ fn huge_counts_fail_fast_without_allocating() {
     // A trim n of 1e15 and an ncurves sum overflowing any integer type.
     let t = with_item(&square_trim(1), "trimcurves.n", 0, json!(1e15));
     assert!(matches!(one_error(&t), (a, Some(0), K::LimitExceeded { .. }) if a == "trimcurves.n"));
-    let t = with(&square_trim(1), "trimcurves.ncurves", json!([1e300]));
+    let t = with(&square_trim(1), "trimcurves.ncurves", json!([1e11]));
     assert!(matches!(one_error(&t), (a, Some(0), K::LimitExceeded { .. }) if a == "trimcurves.ncurves"));
 }
 
