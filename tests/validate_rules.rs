@@ -72,11 +72,16 @@ fn huge_counts_fail_fast_without_allocating() {
     assert_eq!(a, "nu");
     assert!(matches!(k, K::LimitExceeded { value: 1_000_000_000_000, .. }), "{k:?}");
     assert!(start.elapsed().as_secs() < 2);
-    // A trim n of 1e15 and an ncurves sum overflowing any integer type.
-    let t = with_item(&square_trim(1), "trimcurves.n", 0, json!(1e15));
+    // A trim n and an ncurves entry beyond their limits, and a sum of ncurves beyond the total.
+    let t = with_item(&square_trim(1), "trimcurves.n", 0, json!(1e11));
     assert!(matches!(one_error(&t), (a, Some(0), K::LimitExceeded { .. }) if a == "trimcurves.n"));
     let t = with(&square_trim(1), "trimcurves.ncurves", json!([1e11]));
     assert!(matches!(one_error(&t), (a, Some(0), K::LimitExceeded { .. }) if a == "trimcurves.ncurves"));
+    let t = with(&with(&with(&square_trim(1), "trimcurves.nloops", json!(2)), "trimcurves.sense", json!([0, 1])), "trimcurves.ncurves", json!([100_000, 100_000]));
+    assert!(matches!(one_error(&t), (a, None, K::LimitExceeded { value: 200_000, .. }) if a == "trimcurves.ncurves"));
+    // Beyond the magnitude limit, a count is reported as such.
+    let t = with_item(&square_trim(1), "trimcurves.order", 0, json!(1e300));
+    assert!(matches!(one_error(&t), (a, Some(0), K::NumberTooLarge { .. }) if a == "trimcurves.order"));
 }
 
 // --- knot vectors --------------------------------------------------------------------------
