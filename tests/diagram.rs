@@ -364,3 +364,44 @@ fn scene_geometry_is_finite() {
         }
     }
 }
+
+/// Builds a bilinear patch over `[0, s]²` with a hole circle at `(cu, cv)` of radius `r`.
+fn scaled_patch(s: f64, cu: f64, cv: f64, r: f64) -> Option<Patch> {
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let pts = [(1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (-1.0, 1.0), (-1.0, 0.0), (-1.0, -1.0), (0.0, -1.0), (1.0, -1.0), (1.0, 0.0)];
+    let ws = [1.0, w, 1.0, w, 1.0, w, 1.0, w, 1.0];
+    let u: Vec<f64> = pts.iter().zip(ws).map(|(p, wi)| wi * (cu + r * p.0)).collect();
+    let v: Vec<f64> = pts.iter().zip(ws).map(|(p, wi)| wi * (cv + r * p.1)).collect();
+    let value = serde_json::json!({
+        "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+        "uknot": [0, 0, s, s], "vknot": [0, 0, s, s],
+        "P": [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0.5],
+        "trimcurves.nloops": 1, "trimcurves.ncurves": [1], "trimcurves.n": [9], "trimcurves.order": [3],
+        "trimcurves.knot": [0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1],
+        "trimcurves.min": [0], "trimcurves.max": [1],
+        "trimcurves.u": u, "trimcurves.v": v, "trimcurves.w": ws, "trimcurves.sense": [1]
+    });
+    Patch::from_value(&value).ok()
+}
+
+#[test]
+fn extreme_scales_and_far_loops_do_not_panic() {
+    let o = DiagramOptions::DEFAULT.with_size(200, 160).with_layers(Layers::DEFAULT.with_control(true));
+    let mut drawn = 0;
+    for (s, cu, cv, r) in [
+        (1e-12, 0.5e-12, 0.5e-12, 0.2e-12),
+        (1e12, 0.5e12, 0.5e12, 0.2e12),
+        (1.0, 1e6, 1e6, 0.5),
+        (1.0, -1e4, 0.5, 1e3),
+        (1.0, 0.5, 0.5, 1e-9),
+        (1e-300, 0.5e-300, 0.5e-300, 0.2e-300),
+        (1e300, 0.5e300, 0.5e300, 0.2e300),
+    ] {
+        if let Some(patch) = scaled_patch(s, cu, cv, r) {
+            let png = render_png(&patch, &o).unwrap_or_else(|e| panic!("scale {s}: {e}"));
+            assert!(Pixmap::decode_png(&png).is_ok());
+            drawn += 1;
+        }
+    }
+    assert!(drawn >= 4, "only {drawn} of the patches validated");
+}
