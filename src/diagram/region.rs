@@ -2,8 +2,8 @@
 //! colour where a pixel's centre is kept, 4×4 supersampling in the pixels that a loop polyline or
 //! the active-range boundary passes through.
 //!
-//! Classification can only change across a loop or the range boundary, so pixels away from them
-//! are classified in 8×8 blocks by one sample each.
+//! Classification can only change across a loop or the range boundary, so 8×8 blocks that no
+//! boundary passes within a pixel of are classified by one sample each.
 
 use glam::DVec2;
 use tiny_skia::Pixmap;
@@ -17,39 +17,60 @@ const BLOCK: usize = 8;
 /// Samples per side in a boundary pixel.
 const SUB: usize = 4;
 
-/// Marks the pixels (and their 8 neighbours) that the segment `a`–`b` (pixel space) passes.
-fn mark_segment(mask: &mut [bool], w: usize, h: usize, a: DVec2, b: DVec2) {
-    // Clip to the image (grown by 2 px) with Liang–Barsky, so far-away parts cost nothing.
-    let (lo, hi) = (DVec2::splat(-2.0), DVec2::new(w as f64 + 2.0, h as f64 + 2.0));
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [(-d.x, a.x - lo.x), (d.x, hi.x - a.x), (-d.y, a.y - lo.y), (d.y, hi.y - a.y)] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = t0.max(r);
+/// Pixel and block marks of the boundaries.
+struct Marks {
+    w: usize,
+    h: usize,
+    /// Pixels a boundary passes through (supersampled).
+    pixel: Vec<bool>,
+    /// Blocks a boundary passes through or near (not classified by one sample).
+    block: Vec<bool>,
+    bw: usize,
+}
+
+impl Marks {
+    fn new(w: usize, h: usize) -> Marks {
+        let bw = w.div_ceil(BLOCK);
+        Marks { w, h, pixel: vec![false; w * h], block: vec![false; bw * h.div_ceil(BLOCK)], bw }
+    }
+
+    /// Marks the pixels the segment `a`–`b` (pixel space) passes, and the blocks within one pixel
+    /// of it.
+    fn segment(&mut self, a: DVec2, b: DVec2) {
+        let (w, h) = (self.w, self.h);
+        // Clip to the image (grown by 2 px) with Liang–Barsky, so far-away parts cost nothing.
+        let (lo, hi) = (DVec2::splat(-2.0), DVec2::new(w as f64 + 2.0, h as f64 + 2.0));
+        let d = b - a;
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in [(-d.x, a.x - lo.x), (d.x, hi.x - a.x), (-d.y, a.y - lo.y), (d.y, hi.y - a.y)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return;
+                }
             } else {
-                t1 = t1.min(r);
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
             }
         }
-    }
-    if !(t0 <= t1) {
-        return;
-    }
-    let (a, b) = (a + d * t0, a + d * t1);
-    let steps = (a.distance(b) / 0.5).ceil().clamp(1.0, 1.0e7) as usize;
-    for k in 0..=steps {
-        let p = a.lerp(b, k as f64 / steps as f64);
-        let (cx, cy) = (p.x.floor() as i64, p.y.floor() as i64);
-        for dy in -1..=1 {
-            for dx in -1..=1 {
+        if !(t0 <= t1) {
+            return;
+        }
+        let (a, b) = (a + d * t0, a + d * t1);
+        let steps = (a.distance(b) / 0.5).ceil().clamp(1.0, 1.0e7) as usize;
+        for k in 0..=steps {
+            let p = a.lerp(b, k as f64 / steps as f64);
+            let (cx, cy) = (p.x.floor() as i64, p.y.floor() as i64);
+            if cx >= 0 && cy >= 0 && (cx as usize) < w && (cy as usize) < h {
+                self.pixel[cy as usize * w + cx as usize] = true;
+            }
+            for (dx, dy) in [(-1, -1), (1, -1), (-1, 1), (1, 1)] {
                 let (x, y) = (cx + dx, cy + dy);
                 if x >= 0 && y >= 0 && (x as usize) < w && (y as usize) < h {
-                    mask[y as usize * w + x as usize] = true;
+                    self.block[(y as usize / BLOCK) * self.bw + x as usize / BLOCK] = true;
                 }
             }
         }
@@ -70,17 +91,17 @@ pub(crate) fn fill_region(pixmap: &mut Pixmap, vp: &Viewport, region: &TrimRegio
     if x0 >= x1 || y0 >= y1 {
         return;
     }
-    let mut mask = vec![false; w * h];
+    let mut marks = Marks::new(w, h);
     let corners = [DVec2::new(a.x, a.y), DVec2::new(b.x, a.y), DVec2::new(b.x, b.y), DVec2::new(a.x, b.y)];
     for k in 0..4 {
-        mark_segment(&mut mask, w, h, corners[k], corners[(k + 1) % 4]);
+        marks.segment(corners[k], corners[(k + 1) % 4]);
     }
     for l in region.loops() {
         let n = l.points.len();
         for k in 0..n {
             let (p, q) = (vp.to_pixel(l.points[k]), vp.to_pixel(l.points[(k + 1) % n]));
             if p.is_finite() && q.is_finite() {
-                mark_segment(&mut mask, w, h, p, q);
+                marks.segment(p, q);
             }
         }
     }
@@ -94,31 +115,32 @@ pub(crate) fn fill_region(pixmap: &mut Pixmap, vp: &Viewport, region: &TrimRegio
             pixels[i] = blend(pixels[i], color, a);
         }
     };
-    let mut by = y0;
-    while by < y1 {
-        let ey = (by + BLOCK).min(y1);
-        let mut bx = x0;
-        while bx < x1 {
-            let ex = (bx + BLOCK).min(x1);
-            let touched = (by..ey).any(|y| mask[y * w + bx..y * w + ex].iter().any(|&m| m));
+    // Blocks on the global 8×8 grid (the grid of the block marks), clipped to the range's pixels.
+    let mut gy = y0 / BLOCK * BLOCK;
+    while gy < y1 {
+        let (sy, ey) = (gy.max(y0), (gy + BLOCK).min(y1));
+        let mut gx = x0 / BLOCK * BLOCK;
+        while gx < x1 {
+            let (sx, ex) = (gx.max(x0), (gx + BLOCK).min(x1));
+            let touched = marks.block[(gy / BLOCK) * marks.bw + gx / BLOCK];
             if !touched {
-                // No boundary in the block: one sample decides it all.
-                if kept(0.5 * (bx + ex) as f64, 0.5 * (by + ey) as f64) {
-                    for y in by..ey {
-                        for x in bx..ex {
+                // No boundary in or near the block: one sample decides it all.
+                if kept(0.5 * (sx + ex) as f64, 0.5 * (sy + ey) as f64) {
+                    for y in sy..ey {
+                        for x in sx..ex {
                             paint(x, y, 255);
                         }
                     }
                 }
             } else {
-                for y in by..ey {
-                    for x in bx..ex {
-                        let cov = if mask[y * w + x] {
+                for y in sy..ey {
+                    for x in sx..ex {
+                        let cov = if marks.pixel[y * w + x] {
                             let mut n = 0;
-                            for sy in 0..SUB {
-                                for sx in 0..SUB {
-                                    let fx = x as f64 + (sx as f64 + 0.5) / SUB as f64;
-                                    let fy = y as f64 + (sy as f64 + 0.5) / SUB as f64;
+                            for ky in 0..SUB {
+                                for kx in 0..SUB {
+                                    let fx = x as f64 + (kx as f64 + 0.5) / SUB as f64;
+                                    let fy = y as f64 + (ky as f64 + 0.5) / SUB as f64;
                                     n += u32::from(kept(fx, fy));
                                 }
                             }
@@ -132,8 +154,8 @@ pub(crate) fn fill_region(pixmap: &mut Pixmap, vp: &Viewport, region: &TrimRegio
                     }
                 }
             }
-            bx = ex;
+            gx += BLOCK;
         }
-        by = ey;
+        gy += BLOCK;
     }
 }
