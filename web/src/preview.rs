@@ -1,0 +1,114 @@
+//! What the views draw, computed by the core from the last valid patch: the mesh (with its
+//! statistics and timing) and the isoparametric curves at the knots.
+
+use std::sync::Arc;
+
+use nurbs_patch::{Mesh, Patch, TessellateOptions, TrimRegion};
+
+/// The most triangles the editor asks the core for.
+pub const MAX_TRIANGLES: usize = 400_000;
+
+/// A display mesh (f32, ready for the GPU) plus the core's statistics.
+#[derive(Clone, Debug, Default)]
+pub struct PreviewMesh {
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals.
+    pub normals: Vec<[f32; 3]>,
+    /// Vertex (u, v), in the patch's parameter units.
+    pub uvs: Vec<[f32; 2]>,
+    /// Triangles, counter-clockwise in (u, v).
+    pub indices: Vec<u32>,
+    /// The largest distance from the mesh to the surface the core measured (model units).
+    pub max_deviation: f64,
+    /// The tolerance the mesh was made for.
+    pub tolerance: f64,
+    /// Milliseconds the core took.
+    pub ms: f64,
+    /// Why there is no mesh, if there is none.
+    pub error: Option<String>,
+    /// The core's mesh (for the exports).
+    pub core: Option<Arc<Mesh>>,
+    /// The trim region the mesh was classified with (reused for the isoparms).
+    pub region: Option<Arc<TrimRegion>>,
+}
+
+impl PreviewMesh {
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+}
+
+/// The diagonal of the control points' bounding box (the scale of the model).
+#[must_use]
+pub fn model_size(patch: &Patch) -> f64 {
+    let (lo, hi) = patch.surface().control_bounds();
+    let d = (hi - lo).length();
+    if d.is_finite() && d > 0.0 { d } else { 1.0 }
+}
+
+/// Tessellates `patch` to `tolerance` (absolute, model units) with the core.
+#[must_use]
+pub fn mesh(patch: &Patch, tolerance: f64) -> PreviewMesh {
+    let t0 = web_time::Instant::now();
+    // Bounded so that a tiny tolerance on a big patch cannot stall the page.
+    let opts = TessellateOptions::DEFAULT.with_tolerance(tolerance).with_max_triangles(MAX_TRIANGLES);
+    let result = nurbs_patch::tessellate::tessellate_with_region(patch, &opts);
+    let ms = t0.elapsed().as_secs_f64() * 1000.0;
+    match result {
+        Ok((m, region)) => PreviewMesh {
+            positions: m.positions.iter().map(|p| p.map(|x| x as f32)).collect(),
+            normals: m.normals.iter().map(|p| p.map(|x| x as f32)).collect(),
+            uvs: m.uvs.iter().map(|p| p.map(|x| x as f32)).collect(),
+            indices: m.indices.clone(),
+            max_deviation: m.max_deviation,
+            tolerance: m.tolerance,
+            ms,
+            error: None,
+            core: Some(Arc::new(m)),
+            region: Some(Arc::new(region)),
+        },
+        Err(e) => PreviewMesh { error: Some(e.to_string()), tolerance, ms, ..PreviewMesh::default() },
+    }
+}
+
+/// The isoparametric curves at the distinct knots inside the active range (both directions),
+/// evaluated by the core and cut to the kept region (the core's D6 classification, `region`).
+#[must_use]
+pub fn isoparms(patch: &Patch, samples: usize, region: Option<&TrimRegion>) -> Vec<Vec<[f32; 3]>> {
+    let s = patch.surface();
+    let (ur, vr) = (s.u_range(), s.v_range());
+    let mut out = Vec::new();
+    let distinct = |k: &[f64], lo: f64, hi: f64| {
+        let mut v: Vec<f64> = k.iter().copied().filter(|&t| t >= lo && t <= hi).collect();
+        v.dedup();
+        v
+    };
+    let mut trace = |uv: &dyn Fn(f64) -> (f64, f64)| {
+        let mut cur: Vec<[f32; 3]> = Vec::new();
+        for k in 0..=samples {
+            let (u, v) = uv(k as f64 / samples as f64);
+            let kept = region.is_none_or(|r| r.contains(glam::DVec2::new(u, v)));
+            if kept {
+                let p = s.point_unchecked(u, v);
+                cur.push([p.x as f32, p.y as f32, p.z as f32]);
+            } else if cur.len() > 1 {
+                out.push(std::mem::take(&mut cur));
+            } else {
+                cur.clear();
+            }
+        }
+        if cur.len() > 1 {
+            out.push(cur);
+        }
+    };
+    for u in distinct(s.u_knots().knots(), ur.min, ur.max) {
+        trace(&|t| (u, vr.lerp(t)));
+    }
+    for v in distinct(s.v_knots().knots(), vr.min, vr.max) {
+        trace(&|t| (ur.lerp(t), v));
+    }
+    out
+}
