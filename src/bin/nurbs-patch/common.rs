@@ -54,7 +54,6 @@ pub fn print_warnings(report: &Report) {
 
 /// Reads and validates a patch, printing errors and warnings; `Err` carries the exit code.
 /// (For the subcommands that need a valid patch: eval, mesh, diagram.)
-#[allow(dead_code)]
 pub fn load_patch(path: &str) -> Result<Patch, ExitCode> {
     let text = read_input(path)?;
     match Patch::from_json(&text) {
@@ -65,7 +64,8 @@ pub fn load_patch(path: &str) -> Result<Patch, ExitCode> {
             Ok(p)
         }
         Err(Error::Parse(e)) => {
-            eprintln!("error: {path}: {e}");
+            let name = if path == "-" { "<stdin>" } else { path };
+            eprintln!("error: {name}: {e}");
             Err(ExitCode::from(EXIT_UNREADABLE))
         }
         Err(Error::Invalid(r)) => {
