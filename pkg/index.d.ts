@@ -106,7 +106,13 @@ export interface SurfacePoint {
 /** The result of {@link NurbsPatch.evaluateGrid}: 3 values per point, u fastest. */
 export interface Grid {
   points: Float64Array;
-  normals: Float64Array;
+  /** Absent when called with `{ normals: false }`. */
+  normals?: Float64Array;
+}
+
+export interface GridOptions {
+  /** Also compute unit normals (default true). */
+  normals?: boolean;
 }
 
 export interface TessellateOptions {
@@ -115,8 +121,8 @@ export interface TessellateOptions {
   tolerance?: number;
   /** Largest allowed edge length in model units (finite, > 0). */
   maxEdge?: number;
-  /** Upper bound on the triangle count; an `Error` naming `maxTriangles` when the tolerance
-   * needs more. */
+  /** Upper bound on the triangle count, an integer in 1..=4194304 (default 2000000); an `Error`
+   * naming `maxTriangles` when the tolerance needs more. */
   maxTriangles?: number;
 }
 
@@ -140,12 +146,20 @@ export interface Mesh {
 }
 
 export interface DiagramOptions {
-  /** Image width in pixels (default 512). */
+  /** Image width in pixels, an integer in 1..=4096 (default 512). */
   width?: number;
-  /** Image height in pixels (default 512). */
+  /** Image height in pixels, an integer in 1..=4096 (default 512). */
   height?: number;
-  /** Also draw the triangulation's (u, v) edges. */
+  /** Also draw the triangulation's (u, v) edges (default false). */
   mesh?: boolean;
+  /** Also draw the trim curves' control points and polygons (default false). */
+  controlPoints?: boolean;
+  /** Axis labels and loop names (default true). */
+  labels?: boolean;
+  /** The legend (default true). */
+  legend?: boolean;
+  /** Flattening tolerance of loops and mesh, in model units (default: about half a pixel). */
+  tolerance?: number;
 }
 
 /** A validated patch. Free it with `free()` (or `using`), or leave it to the garbage collector. */
@@ -174,9 +188,9 @@ export class NurbsPatch {
   /**
    * Points and normals on the grid `us × vs`: point `j * us.length + i` is at `(us[i], vs[j])`.
    * @throws {NurbsPatchError} naming `us` or `vs` (with the index) for a value outside the
-   * active range, or a grid of more than 4194304 points.
+   * active range, or a grid of more than 4194304 points; naming an unknown or bad option.
    */
-  evaluateGrid(us: NumberArray, vs: NumberArray): Grid;
+  evaluateGrid(us: NumberArray, vs: NumberArray, options?: GridOptions): Grid;
   /**
    * Triangulates the trimmed patch to the tolerance.
    * @throws {NurbsPatchError} naming the option (`tolerance`, `maxEdge`, `maxTriangles`, or an
@@ -185,7 +199,8 @@ export class NurbsPatch {
   tessellate(options?: TessellateOptions): Mesh;
   /**
    * The trim diagram (parameter space: active range, loops, kept region) as PNG bytes.
-   * @throws {NurbsPatchError} naming `width`/`height` for sizes outside 1..=4096.
+   * @throws {NurbsPatchError} naming the option: `width`/`height` outside 1..=4096, a
+   * non-boolean layer flag, a bad `tolerance`, or an unknown key.
    */
   trimDiagramPng(options?: DiagramOptions): Uint8Array;
   /** The attribute form as a plain object; `JSON.stringify(patch)` gives the JSON text. */

@@ -236,9 +236,16 @@ impl NurbsPatch {
     }
 
     /// Points and normals on the grid `us × vs` (u fastest: point `j * us.length + i` is at
-    /// `(us[i], vs[j])`), as `{points, normals}` Float64Arrays of 3 values per point.
+    /// `(us[i], vs[j])`), as `{points, normals}` Float64Arrays of 3 values per point;
+    /// `options.normals = false` leaves the normals out.
     #[wasm_bindgen(js_name = evaluateGrid)]
-    pub fn evaluate_grid(&self, us: &JsValue, vs: &JsValue) -> Result<JsValue, JsValue> {
+    pub fn evaluate_grid(&self, us: &JsValue, vs: &JsValue, options: &JsValue) -> Result<JsValue, JsValue> {
+        let mut with_normals = true;
+        for (key, val) in option_entries(options, &["normals"])? {
+            with_normals = val.as_bool().ok_or_else(|| {
+                simple_error(Some(&key), "WrongType", &format!("{key}: expected a boolean, got {}", type_phrase(&val)))
+            })?;
+        }
         let mut errors = Vec::new();
         let us = read_array("us", us, &mut errors);
         let vs = read_array("vs", vs, &mut errors);
@@ -267,18 +274,15 @@ impl NurbsPatch {
                 return Err(invalid_args(&[err]));
             }
         }
-        let mut points = Vec::with_capacity(3 * n);
-        let mut normals = Vec::with_capacity(3 * n);
-        for &v in &vs {
-            for &u in &us {
-                let p = s.evaluate_unchecked(u, v);
-                points.extend_from_slice(&p.point.to_array());
-                normals.extend_from_slice(&p.normal.to_array());
-            }
-        }
+        let mut points = vec![0.0; 3 * n];
+        let mut normals = if with_normals { vec![0.0; 3 * n] } else { Vec::new() };
+        s.evaluate_grid_flat(&us, &vs, &mut points, with_normals.then_some(&mut normals[..]))
+            .map_err(|e| crate_error(&crate::Error::Eval(e)))?;
         let o: JsValue = Object::new().into();
         set(&o, "points", Float64Array::new_from_slice(&points));
-        set(&o, "normals", Float64Array::new_from_slice(&normals));
+        if with_normals {
+            set(&o, "normals", Float64Array::new_from_slice(&normals));
+        }
         Ok(o)
     }
 }

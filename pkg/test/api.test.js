@@ -73,6 +73,11 @@ test('evaluateGrid: typed arrays of consistent size, u fastest, equal to evaluat
   assert.throws(() => p.evaluateGrid([0], [NaN]), (e) => e.errors[0].attribute === 'vs' && e.errors[0].index === 0);
   assert.throws(() => p.evaluateGrid('0,1', [0]), (e) => e.errors[0].attribute === 'us');
   assert.throws(() => p.evaluateGrid(new Float64Array(4096), new Float64Array(4096)), (e) => /grid/.test(e.message));
+  const bare = p.evaluateGrid(us, vs, { normals: false });
+  assert.deepEqual(bare.points, g.points);
+  assert.equal(bare.normals, undefined);
+  assert.throws(() => p.evaluateGrid(us, vs, { normals: 'no' }), (e) => e.errors[0].attribute === 'normals');
+  assert.throws(() => p.evaluateGrid(us, vs, { normal: false }), (e) => e.errors[0].attribute === 'normal');
   const empty = p.evaluateGrid([], [0.5]);
   assert.equal(empty.points.length, 0);
 });

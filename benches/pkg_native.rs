@@ -1,0 +1,65 @@
+//! Native counterpart of `scripts/bench-node.mjs`: the same workloads (JSON files written by
+//! `scripts/bench-workloads.mjs`) through the same core calls the WASM package makes, timed the
+//! same way, so `scripts/bench-node.sh` can print the WASM / native ratio.
+//! Usage: `cargo bench --bench pkg_native -- <workdir>`.
+
+use std::time::Instant;
+
+use nurbs_patch::{tessellate, Patch, TessellateOptions};
+
+/// Best and median milliseconds per run of `f`, run for at least `seconds`.
+fn time(mut f: impl FnMut(), seconds: f64) -> (f64, f64, usize) {
+    f();
+    let mut runs = Vec::new();
+    let start = Instant::now();
+    while start.elapsed().as_secs_f64() < seconds || runs.len() < 3 {
+        let t0 = Instant::now();
+        f();
+        runs.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    runs.sort_by(f64::total_cmp);
+    (runs[0], runs[runs.len() / 2], runs.len())
+}
+
+fn main() {
+    let Some(dir) = std::env::args().skip(1).find(|a| !a.starts_with("--")) else {
+        eprintln!("usage: cargo bench --bench pkg_native -- <workdir written by scripts/bench-workloads.mjs>");
+        return;
+    };
+    let read = |name: &str| std::fs::read_to_string(format!("{dir}/{name}")).expect("workload file");
+    let n = 1000;
+    let grid: Vec<f64> = (0..n).map(|k| k as f64 / (n - 1) as f64).collect();
+    for (name, file, normals) in [
+        ("eval-grid-positions", "bicubic8x8.json", false),
+        ("eval-grid-rational-positions", "bicubic8x8-rational.json", false),
+        ("eval-grid-positions-normals", "bicubic8x8.json", true),
+    ] {
+        let patch = Patch::from_json(&read(file)).expect("valid workload");
+        let s = patch.surface();
+        let (best, median, runs) = time(
+            || {
+                // As the WASM binding does: fresh output buffers per call.
+                let mut pts = vec![0.0; 3 * n * n];
+                let mut nrm = if normals { vec![0.0; 3 * n * n] } else { Vec::new() };
+                s.evaluate_grid_flat(&grid, &grid, &mut pts, normals.then_some(&mut nrm[..])).expect("in range");
+                std::hint::black_box((&pts, &nrm));
+            },
+            2.0,
+        );
+        println!(
+            "{{\"bench\":\"{name}\",\"points\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs},\"mpoints_per_s\":{}}}",
+            n * n,
+            (n * n) as f64 / median / 1e3
+        );
+    }
+    let patch = Patch::from_json(&read("w3.json")).expect("valid W3");
+    let tolerance: f64 = read("w3.tolerance").trim().parse().expect("tolerance");
+    let opts = TessellateOptions::DEFAULT.with_tolerance(tolerance);
+    let mesh = tessellate(&patch, &opts).expect("W3 tessellates");
+    let (best, median, runs) = time(|| drop(std::hint::black_box(tessellate(&patch, &opts))), 2.0);
+    println!(
+        "{{\"bench\":\"tessellate-w3\",\"tolerance\":{tolerance},\"triangles\":{},\"max_deviation\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs}}}",
+        mesh.indices.len() / 3,
+        mesh.max_deviation
+    );
+}

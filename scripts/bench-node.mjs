@@ -1,0 +1,55 @@
+// Node benchmark of the npm package (WASM): module init, evaluation on a 1000x1000 grid
+// (8x8 bicubic, clamped non-uniform; positions, rational positions, positions + normals) and
+// tessellation of W3. Prints one JSON line per figure. Usage: node scripts/bench-node.mjs <workdir>
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+import { bicubic8x8, w3, w3Tolerance, writeWorkloads } from './bench-workloads.mjs';
+
+const entry = new URL('../pkg/node.js', import.meta.url);
+const dir = process.argv[2];
+if (dir) writeWorkloads(dir);
+
+// Init: a fresh process per sample, timing the import (read + compile + instantiate).
+const initMs = [];
+for (let k = 0; k < 7; k++) {
+  const out = execFileSync(process.execPath, ['--input-type=module', '-e',
+    `const t0 = performance.now(); await import(${JSON.stringify(entry.href)}); console.log(performance.now() - t0);`]);
+  initMs.push(Number(out.toString().trim()));
+}
+initMs.sort((a, b) => a - b);
+console.log(JSON.stringify({ bench: 'init', median_ms: initMs[3], min_ms: initMs[0], max_ms: initMs[6] }));
+
+const { NurbsPatch } = await import(entry.href);
+
+/** Runs `fn` repeatedly for at least `seconds`, returning the best and median time per run. */
+function time(fn, seconds = 2) {
+  fn();
+  const runs = [];
+  const end = performance.now() + 1000 * seconds;
+  while (performance.now() < end || runs.length < 3) {
+    const t0 = performance.now();
+    fn();
+    runs.push(performance.now() - t0);
+  }
+  runs.sort((a, b) => a - b);
+  return { best_ms: runs[0], median_ms: runs[runs.length >> 1], runs: runs.length };
+}
+
+const N = 1000;
+const grid = Float64Array.from({ length: N }, (_, k) => k / (N - 1));
+for (const [name, json, normals] of [
+  ['eval-grid-positions', bicubic8x8(), false],
+  ['eval-grid-rational-positions', bicubic8x8({ rational: true }), false],
+  ['eval-grid-positions-normals', bicubic8x8(), true],
+]) {
+  const p = NurbsPatch.fromJSON(json);
+  const t = time(() => p.evaluateGrid(grid, grid, { normals }));
+  console.log(JSON.stringify({ bench: name, points: N * N, ...t, mpoints_per_s: (N * N) / t.median_ms / 1e3 }));
+  p.free();
+}
+
+const p = NurbsPatch.fromJSON(w3());
+const tolerance = w3Tolerance();
+const mesh = p.tessellate({ tolerance });
+const t = time(() => p.tessellate({ tolerance }));
+console.log(JSON.stringify({ bench: 'tessellate-w3', tolerance, triangles: mesh.indices.length / 3, max_deviation: mesh.maxDeviation, ...t }));
