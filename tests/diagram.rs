@@ -186,8 +186,9 @@ fn kept_area_matches_closed_forms() {
         ("bicubic", 1.0),
     ];
     for (name, expected) in cases {
-        let got = kept_area_in_pixels(&example(name), 600);
+        let got = kept_area_in_pixels(&example(name), 400);
         let rel = (got - expected).abs() / expected;
+        eprintln!("{name}: kept area {got:.6} in pixels, closed form {expected:.6} ({:+.3}%)", 100.0 * (got - expected) / expected);
         assert!(rel < 0.01, "{name}: kept area {got} in pixels, expected {expected} (off by {:.2}%)", 100.0 * rel);
     }
 }
