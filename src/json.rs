@@ -14,11 +14,17 @@ use std::cell::Cell;
 use std::fmt;
 
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
-use serde_json::{Map, Number, Value};
+use serde_json::Value;
 
 use crate::error::{ParseError, ValidationError, ValidationErrorKind as K};
 use crate::limits;
 use crate::model::{RawPatch, RawTrim};
+
+mod suggest;
+mod write;
+
+pub use suggest::suggest;
+pub use write::{raw_to_json_string, raw_to_value};
 
 /// Every attribute name of the `nurbs` node, in canonical order.
 pub const ATTRIBUTE_NAMES: [&str; 23] = [
@@ -570,200 +576,5 @@ fn array_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<Vec<f64>>
     }
 }
 
-/// The nearest attribute name to `key`, if it is close enough to be a likely typo.
-///
-/// Comparison ignores case and accepts a missing `trimcurves.` prefix (`nloops`).
-#[must_use]
-pub fn suggest(key: &str) -> Option<&'static str> {
-    let lower = key.to_ascii_lowercase();
-    let mut best: Option<(usize, &'static str)> = None;
-    for name in ATTRIBUTE_NAMES {
-        let mut d = levenshtein(&lower, &name.to_ascii_lowercase());
-        if let Some(short) = name.strip_prefix("trimcurves.") {
-            // `nloops`, `trim.nloops`, `trimcurves_nloops`: compare the part after the prefix.
-            let (prefix, key_short) = match lower.rsplit_once(['.', '_', ':', '/']) {
-                Some((p, k)) if p.starts_with("trim") => (p, k),
-                _ => ("", lower.as_str()),
-            };
-            d = d.min(levenshtein(key_short, short) + usize::from(prefix != "trimcurves"));
-        }
-        if best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, name));
-        }
-    }
-    let (d, name) = best?;
-    // About one edit per three characters, and never a name that shares nothing with the key
-    // (`x` is not a typo of `P`).
-    let allowed = (name.len().max(key.len()) / 3).max(1);
-    let shared = name.len().min(key.len()) > d || name.eq_ignore_ascii_case(key);
-    (d <= allowed && shared).then_some(name)
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    // Keys can be arbitrarily long: compare at most 64 characters.
-    let a: Vec<char> = a.chars().take(64).collect();
-    let b: Vec<char> = b.chars().take(64).collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.iter().enumerate() {
-        cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != cb);
-            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        std::mem::swap(&mut prev, &mut cur);
-    }
-    prev[b.len()]
-}
-
-/// A number as JSON: integral values without `.0` (so counts read `4`), others in their shortest
-/// round-trip form; non-finite values (impossible in a validated patch) become `null`.
-fn num(x: f64) -> Value {
-    if x.fract() == 0.0 && x.abs() < 9.0e15 {
-        Value::Number(Number::from(x as i64))
-    } else {
-        Number::from_f64(x).map_or(Value::Null, Value::Number)
-    }
-}
-
-fn arr(xs: &[f64]) -> Value {
-    Value::Array(xs.iter().map(|&x| num(x)).collect())
-}
-
-/// The attribute form of a raw patch as a JSON object, keys in canonical order
-/// ([`ATTRIBUTE_NAMES`]); absent attributes are left out.
-#[must_use]
-pub fn raw_to_value(raw: &RawPatch) -> Value {
-    let t = &raw.trim;
-    let scalars = [
-        ("nu", raw.nu),
-        ("nv", raw.nv),
-        ("uorder", raw.uorder),
-        ("vorder", raw.vorder),
-        ("umin", raw.umin),
-        ("umax", raw.umax),
-        ("vmin", raw.vmin),
-        ("vmax", raw.vmax),
-        ("trimcurves.nloops", t.nloops),
-    ];
-    let arrays = [
-        ("uknot", &raw.uknot),
-        ("vknot", &raw.vknot),
-        ("P", &raw.p),
-        ("Pw", &raw.pw),
-        ("trimcurves.ncurves", &t.ncurves),
-        ("trimcurves.n", &t.n),
-        ("trimcurves.order", &t.order),
-        ("trimcurves.knot", &t.knot),
-        ("trimcurves.min", &t.min),
-        ("trimcurves.max", &t.max),
-        ("trimcurves.u", &t.u),
-        ("trimcurves.v", &t.v),
-        ("trimcurves.w", &t.w),
-        ("trimcurves.sense", &t.sense),
-    ];
-    let mut m = Map::new();
-    for name in ATTRIBUTE_NAMES {
-        if let Some((_, Some(x))) = scalars.iter().find(|(k, _)| *k == name) {
-            m.insert(name.into(), num(*x));
-        } else if let Some((_, Some(xs))) = arrays.iter().find(|(k, _)| *k == name) {
-            m.insert(name.into(), arr(xs));
-        }
-    }
-    Value::Object(m)
-}
-
-/// The attribute form of a raw patch as pretty JSON text (keys in canonical order).
-#[must_use]
-pub fn raw_to_json_string(raw: &RawPatch) -> String {
-    serde_json::to_string_pretty(&raw_to_value(raw)).unwrap_or_default()
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn errs(text: &str) -> Vec<ValidationError> {
-        raw_from_json_str(text).expect("parses").1
-    }
-
-    #[test]
-    fn overflowing_literal_names_its_attribute() {
-        let e = errs(r#"{"P": [0, 1e999, -2e400], "umin": 1E+999, "s": "1e999"}"#);
-        let k: Vec<_> = e.iter().map(|e| (e.attribute.as_str(), e.index)).collect();
-        assert_eq!(
-            k,
-            [("P", Some(1)), ("P", Some(2)), ("umin", None), ("s", None)]
-        );
-        assert!(matches!(&e[0].kind, K::NumberOverflow { literal } if literal == "1e999"));
-    }
-
-    #[test]
-    fn not_json_or_not_object_is_a_parse_error() {
-        for t in [
-            "",
-            "{",
-            "[1,2]",
-            "4",
-            "null",
-            "\"x\"",
-            "{\"nu\": 1e999",
-            "{} {}",
-        ] {
-            assert!(raw_from_json_str(t).is_err(), "{t:?}");
-        }
-        assert!(matches!(
-            raw_from_json_str("[1]"),
-            Err(ParseError::NotAnObject { found: "an array" })
-        ));
-    }
-
-    #[test]
-    fn byte_order_mark_is_ignored() {
-        assert!(raw_from_json_str("\u{feff}{\"nu\": 2}").is_ok());
-    }
-
-    #[test]
-    fn duplicate_key_is_reported() {
-        let e = errs(r#"{"nu": 2, "nu": 3}"#);
-        assert_eq!(e.len(), 1);
-        assert_eq!((e[0].attribute.as_str(), &e[0].kind), ("nu", &K::Duplicate));
-    }
-
-    #[test]
-    fn suggestions() {
-        assert_eq!(suggest("uknots"), Some("uknot"));
-        assert_eq!(suggest("nloops"), Some("trimcurves.nloops"));
-        assert_eq!(suggest("trimcurves.sence"), Some("trimcurves.sense"));
-        assert_eq!(suggest("p"), Some("P"));
-        assert_eq!(suggest("PW"), Some("Pw"));
-        assert_eq!(suggest("U_ORDER"), Some("uorder"));
-        assert_eq!(suggest("colour"), None);
-        assert_eq!(suggest("x"), None);
-        assert_eq!(suggest("nx"), Some("nu"));
-        assert_eq!(suggest("trim.nloops"), Some("trimcurves.nloops"));
-        assert_eq!(suggest("vknots"), Some("vknot"));
-        assert_eq!(suggest("u_min"), Some("umin"));
-    }
-
-    #[test]
-    fn value_and_text_agree() {
-        let text = r#"{"nu": 2, "P": [1, "x", [2]], "Pw": 3, "umin": [0.5], "foo": null}"#;
-        let v: Value = serde_json::from_str(text).unwrap();
-        assert_eq!(
-            raw_from_json_str(text).unwrap(),
-            raw_from_value(&v).unwrap()
-        );
-    }
-
-    #[test]
-    fn round_trip_in_canonical_order() {
-        let text = r#"{"vknot": [0, 0, 1, 1], "nu": 2, "P": [0.5, 1e-7, 3]}"#;
-        let (raw, e) = raw_from_json_str(text).unwrap();
-        assert!(e.is_empty());
-        let out = raw_to_json_string(&raw);
-        assert!(out.find("\"nu\"").unwrap() < out.find("\"vknot\"").unwrap());
-        assert!(out.find("\"vknot\"").unwrap() < out.find("\"P\"").unwrap());
-        assert_eq!(raw_from_json_str(&out).unwrap().0, raw);
-    }
-}
+mod tests;
