@@ -54,7 +54,7 @@ pub enum MeshDefect {
         /// Vertex index.
         vertex: usize,
     },
-    /// A triangle's geometric normal points away from its vertex normals.
+    /// A triangle's geometric normal points away from all three of its vertex normals.
     NormalDisagrees {
         /// Triangle index.
         triangle: usize,
@@ -159,8 +159,9 @@ impl Mesh {
             let [p, q, r] = t.map(|i| DVec3::from(self.positions[i as usize]));
             let g = (q - p).cross(r - p);
             if g.length() > 1e-12 * (q - p).length().max((r - p).length()).powi(2) {
-                let avg: DVec3 = t.iter().map(|&i| DVec3::from(self.normals[i as usize])).sum();
-                if g.dot(avg) <= 0.0 {
+                // At a crease the vertex normal is the span above's (D8), so only require that
+                // the triangle agrees with one of its vertex normals.
+                if t.iter().all(|&i| g.dot(DVec3::from(self.normals[i as usize])) <= 0.0) {
                     out.push(MeshDefect::NormalDisagrees { triangle: k });
                 }
             }

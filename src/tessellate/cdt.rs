@@ -93,6 +93,18 @@ impl TrimCdt {
         }
     }
 
+    /// Inserts an open polyline as constraints (its points must lie in the range).
+    pub fn add_polyline(&mut self, pts: &[DVec2]) {
+        let mut prev = None;
+        for &p in pts {
+            let h = self.insert(p);
+            if let (Some(a), Some(b)) = (prev, h) {
+                self.constrain(a, b);
+            }
+            prev = h;
+        }
+    }
+
     /// Inserts every loop of `region` clipped to the active range as constraints.
     pub fn add_loops(&mut self, region: &TrimRegion) {
         let (ur, vr) = region.range();
