@@ -133,7 +133,41 @@ impl KnotVector {
         if self.order <= SMALL {
             basis_funs_impl::<SMALL>(&self.knots, self.order - 1, span, t, out);
         } else {
-            basis_funs_impl::<{ crate::limits::MAX_ORDER }>(&self.knots, self.order - 1, span, t, out);
+            basis_funs_impl::<{ crate::limits::MAX_ORDER }>(
+                &self.knots,
+                self.order - 1,
+                span,
+                t,
+                out,
+            );
+        }
+    }
+
+    /// The `order` non-zero basis functions at `t` in span `span` (as
+    /// [`basis_funs`](Self::basis_funs)) into `val[..order]` and their first derivatives into
+    /// `der[..order]`: a cheaper special case of [`ders_basis_funs`](Self::ders_basis_funs) with
+    /// `nders = 1`. Panics if a buffer is shorter than `order` or `span` is not a valid span.
+    ///
+    /// # Examples
+    /// ```
+    /// # fn main() -> Result<(), nurbs_patch::Error> {
+    /// # let patch = nurbs_patch::Patch::from_json(r#"{
+    /// #   "nu": 8, "nv": 2, "uorder": 3, "vorder": 2,
+    /// #   "uknot": [0,0,0,1,2,3,4,4,5,5,5], "vknot": [0,0,1,1],
+    /// #   "P": [0,0,0, 1,0,0, 2,0,0, 3,0,0, 4,0,0, 5,0,0, 6,0,0, 7,0,0,
+    /// #         0,1,0, 1,1,0, 2,1,0, 3,1,0, 4,1,0, 5,1,0, 6,1,0, 7,1,0]
+    /// # }"#)?;
+    /// let u = patch.surface().u_knots();
+    /// let (mut n, mut d) = ([0.0; 3], [0.0; 3]);
+    /// u.basis_funs_ders1(4, 2.5, &mut n, &mut d);
+    /// assert_eq!((n, d), ([0.125, 0.75, 0.125], [-0.5, 0.0, 0.5]));
+    /// # Ok(()) }
+    /// ```
+    pub fn basis_funs_ders1(&self, span: usize, t: f64, val: &mut [f64], der: &mut [f64]) {
+        if self.order <= SMALL {
+            basis_funs_ders1_impl::<SMALL>(&self.knots, self.order - 1, span, t, val, der);
+        } else {
+            basis_funs_ders1_impl::<{ crate::limits::MAX_ORDER }>(&self.knots, self.order - 1, span, t, val, der);
         }
     }
 
@@ -173,6 +207,43 @@ impl KnotVector {
             );
         }
     }
+}
+
+/// A2.2 and the first derivatives (from the degree p-1 functions of A2.2's last-but-one step),
+/// with scratch arrays of size `M` (`M > p`).
+fn basis_funs_ders1_impl<const M: usize>(k: &[f64], p: usize, span: usize, t: f64, val: &mut [f64], der: &mut [f64]) {
+    let mut left = [0.0f64; M];
+    let mut right = [0.0f64; M];
+    val[0] = 1.0;
+    for j in 1..=p {
+        left[j] = t - k[span + 1 - j];
+        right[j] = k[span + j] - t;
+    }
+    for j in 1..p {
+        let mut saved = 0.0;
+        for r in 0..j {
+            let denom = right[r + 1] + left[j - r];
+            let temp = if denom != 0.0 { val[r] / denom } else { 0.0 };
+            val[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        val[j] = saved;
+    }
+    // Last step (degree p); temp_r = N_{r, p-1} / (U[span+r+1] - U[span+1-p+r]) also gives
+    // N'_{j,p} = p (temp_{j-1} - temp_j).
+    let pf = p as f64;
+    let mut saved = 0.0;
+    let mut prev = 0.0;
+    for r in 0..p {
+        let denom = right[r + 1] + left[p - r];
+        let temp = if denom != 0.0 { val[r] / denom } else { 0.0 };
+        der[r] = pf * (prev - temp);
+        prev = temp;
+        val[r] = saved + right[r + 1] * temp;
+        saved = left[p - r] * temp;
+    }
+    val[p] = saved;
+    der[p] = pf * prev;
 }
 
 /// A2.2 with scratch arrays of size `M` (`M > p`).
@@ -215,7 +286,11 @@ fn ders_basis_funs_impl<const M: usize>(
         for r in 0..j {
             // Lower triangle: knot differences; upper triangle: basis functions.
             ndu[j][r] = right[r + 1] + left[j - r];
-            let temp = if ndu[j][r] != 0.0 { ndu[r][j - 1] / ndu[j][r] } else { 0.0 };
+            let temp = if ndu[j][r] != 0.0 {
+                ndu[r][j - 1] / ndu[j][r]
+            } else {
+                0.0
+            };
             ndu[r][j] = saved + right[r + 1] * temp;
             saved = left[j - r] * temp;
         }
@@ -242,16 +317,28 @@ fn ders_basis_funs_impl<const M: usize>(
                 d = a[s2][0] * ndu[rk as usize][pk];
             }
             let j1 = if rk >= -1 { 1 } else { (-rk) as usize };
-            let j2 = if (r as isize - 1) <= pk as isize { kk - 1 } else { p - r };
+            let j2 = if (r as isize - 1) <= pk as isize {
+                kk - 1
+            } else {
+                p - r
+            };
             for j in j1..=j2 {
                 let idx = (rk + j as isize) as usize;
                 let den = ndu[pk + 1][idx];
-                a[s2][j] = if den != 0.0 { (a[s1][j] - a[s1][j - 1]) / den } else { 0.0 };
+                a[s2][j] = if den != 0.0 {
+                    (a[s1][j] - a[s1][j - 1]) / den
+                } else {
+                    0.0
+                };
                 d += a[s2][j] * ndu[idx][pk];
             }
             if r <= pk {
                 let den = ndu[pk + 1][r];
-                a[s2][kk] = if den != 0.0 { -a[s1][kk - 1] / den } else { 0.0 };
+                a[s2][kk] = if den != 0.0 {
+                    -a[s1][kk - 1] / den
+                } else {
+                    0.0
+                };
                 d += a[s2][kk] * ndu[r][pk];
             }
             out[kk * ord + r] = d;
@@ -280,7 +367,8 @@ mod tests {
         if p == 0 {
             let inside = k[i] <= t && t < k[i + 1];
             // At the very end of the vector, the last non-empty span is closed.
-            let at_end = last && t == k[i + 1] && k[i] < k[i + 1] && k[i + 1..].iter().all(|&x| x == t);
+            let at_end =
+                last && t == k[i + 1] && k[i] < k[i + 1] && k[i + 1..].iter().all(|&x| x == t);
             return if inside || at_end { 1.0 } else { 0.0 };
         }
         let mut v = 0.0;
@@ -317,7 +405,7 @@ mod tests {
         assert_eq!(u.find_span_in(3.0, 3.0), 4);
         assert_eq!(u.find_span_in(2.9, 3.0), 4);
         let _ = u.find_span(f64::NAN); // must not panic
-        // Unclamped uniform: valid range [k[2], k[5]] = [2, 5].
+                                       // Unclamped uniform: valid range [k[2], k[5]] = [2, 5].
         let w = kv(5, 3, &[0., 1., 2., 3., 4., 5., 6., 7.]);
         assert_eq!(w.find_span(2.0), 2);
         assert_eq!(w.find_span(5.0), 4);
@@ -330,7 +418,11 @@ mod tests {
             (8, 3, vec![0., 0., 0., 1., 2., 3., 4., 4., 5., 5., 5.]),
             (5, 3, vec![0., 1., 2., 3., 4., 5., 6., 7.]),
             (6, 4, vec![0., 0., 0., 0., 0.3, 0.3, 1., 1., 1., 1.]),
-            (7, 4, vec![-2., -2., -2., -2., -0.5, -0.5, -0.5, 3., 3., 3., 3.]),
+            (
+                7,
+                4,
+                vec![-2., -2., -2., -2., -0.5, -0.5, -0.5, 3., 3., 3., 3.],
+            ),
             (4, 2, vec![0., 0., 1., 1., 2., 2.]),
             (5, 5, vec![0., 0., 0., 0., 0., 1., 1., 1., 1., 1.]),
         ];
@@ -347,13 +439,25 @@ mod tests {
                 kvv.ders_basis_funs(s, t, 2, &mut d);
                 let sum: f64 = b[..o].iter().sum();
                 assert!((sum - 1.0).abs() < 1e-14, "partition of unity at {t}");
+                let (mut v1, mut d1) = ([0.0; 8], [0.0; 8]);
+                kvv.basis_funs_ders1(s, t, &mut v1, &mut d1);
+                for j in 0..o {
+                    assert!((v1[j] - b[j]).abs() < 1e-15);
+                    assert!((d1[j] - d[o + j]).abs() < 1e-12 * (1.0 + d1[j].abs()), "N' at {t}");
+                }
                 let dsum: f64 = d[o..2 * o].iter().sum();
                 assert!(dsum.abs() < 1e-10, "derivatives sum to zero at {t}");
                 for j in 0..o {
                     assert!(b[j] >= 0.0);
                     assert!((b[j] - d[j]).abs() < 1e-14);
                     let reference = cox_de_boor(&k, s + 1 - o + j, o - 1, t, t == r.max);
-                    assert!((b[j] - reference).abs() < 1e-13, "N_{} at {t}: {} vs {}", s + 1 - o + j, b[j], reference);
+                    assert!(
+                        (b[j] - reference).abs() < 1e-13,
+                        "N_{} at {t}: {} vs {}",
+                        s + 1 - o + j,
+                        b[j],
+                        reference
+                    );
                 }
             }
         }

@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod common;
+mod diagram_cmd;
 mod mesh_cmd;
+mod eval_cmd;
 mod validate_cmd;
 
 /// Validate, evaluate, mesh and draw trimmed NURBS patches in the `nurbs` node attribute form.
@@ -36,6 +38,10 @@ enum Command {
     Validate(validate_cmd::Args),
     /// Triangulate a patch to a tolerance and write JSON, OBJ, GLB or STL.
     Mesh(mesh_cmd::Args),
+    /// Draw the trim diagram (parameter space: kept region, loops, knots) as a PNG.
+    Diagram(diagram_cmd::Args),
+    /// Evaluate the surface at (u, v) pairs: prints {"points": [...], "normals": [...]} as JSON.
+    Eval(eval_cmd::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,5 +59,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Validate(a) => validate_cmd::run(a),
         Command::Mesh(a) => mesh_cmd::run(a),
+        Command::Diagram(a) => diagram_cmd::run(a),
+        Command::Eval(a) => eval_cmd::run(a),
     }
 }
