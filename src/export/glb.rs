@@ -21,7 +21,7 @@ pub fn to_glb(mesh: &Mesh) -> Vec<u8> {
         json!({
             "asset": {"version": "2.0", "generator": "nurbs-patch"},
             "scene": 0,
-            "scenes": [{"nodes": []}],
+            "scenes": [{}],
         })
     } else {
         let mut bin: Vec<u8> = Vec::with_capacity(n * 32 + ntri * 12);

@@ -17,10 +17,10 @@ pub struct Args {
     patch: String,
     /// Largest distance between mesh and surface, in model units (default: 1e-3 of the control
     /// points' bounding-box diagonal).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     tolerance: Option<f64>,
     /// Longest allowed triangle edge in 3D, in model units.
-    #[arg(long = "max-edge")]
+    #[arg(long = "max-edge", allow_negative_numbers = true)]
     max_edge: Option<f64>,
     /// Fail instead of making more triangles than this.
     #[arg(long = "max-triangles", default_value_t = TessellateOptions::DEFAULT_MAX_TRIANGLES)]
