@@ -232,7 +232,7 @@ fn points_ui(ui: &mut Ui, app: &mut EditorApp) {
                 }
                 let mut changed = false;
                 for (c, v) in p.iter_mut().enumerate() {
-                    let dv = egui::DragValue::new(v).speed(if c == 3 { 0.01 } else { 0.01 }).max_decimals(5);
+                    let dv = egui::DragValue::new(v).speed(0.01).max_decimals(5);
                     let dv = if c == 3 { dv.range(0.01..=100.0) } else { dv };
                     changed |= ui.add(dv).changed();
                 }
@@ -373,10 +373,9 @@ pub fn validation(ui: &mut Ui, app: &mut EditorApp) {
         }
     });
     egui::ScrollArea::vertical().id_salt("val").show(ui, |ui| {
-        let mut k = 0;
         let items = report.errors.iter().map(|e| (true, e.attribute.clone(), e.index, e.to_string()))
             .chain(report.warnings.iter().map(|w| (false, w.attribute.clone(), w.index, w.to_string())));
-        for (is_err, attribute, index, text) in items {
+        for (k, (is_err, attribute, index, text)) in items.enumerate() {
             let color = if is_err { Color32::from_rgb(0xff, 0x70, 0x70) } else { Color32::from_rgb(0xe0, 0xb0, 0x30) };
             let sel = app.editor.selection.as_ref().is_some_and(|s| s.attribute == attribute && s.index == index);
             let r = ui.selectable_label(sel, RichText::new(text).color(color));
@@ -384,7 +383,6 @@ pub fn validation(ui: &mut Ui, app: &mut EditorApp) {
             if r.clicked() {
                 app.editor.selection = Some(Selection { attribute, index });
             }
-            k += 1;
         }
     });
 }

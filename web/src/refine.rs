@@ -133,12 +133,10 @@ fn remove(knots: &[f64], order: usize, pts: &[H], r: usize) -> (Vec<f64>, Vec<H>
     };
     let mut c: Vec<H> = vec![[0.0; 4]; n];
     let lo = (k + 1).saturating_sub(p); // first affected coarse index
-    for i in 0..lo.max(1).min(n) {
-        c[i] = pts[i];
-    }
-    for i in k.max(lo)..n {
-        c[i] = pts[i + 1];
-    }
+    let head = lo.max(1).min(n);
+    c[..head].copy_from_slice(&pts[..head]);
+    let tail = k.max(lo).min(n);
+    c[tail..n].copy_from_slice(&pts[tail + 1..n + 1]);
     // Affected: lo..k (exclusive of k, which comes from the right).
     let mut left = c.clone();
     for i in lo.max(1)..k {
