@@ -9,6 +9,8 @@ fn main() {
     let div: f64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(1.0);
     let t = nurbs_patch::default_tolerance(patch.surface()) / div;
     let mesh = tessellate(&patch, &TessellateOptions::DEFAULT.with_tolerance(t)).unwrap();
+    let defects = mesh.check();
+    println!("{} triangles, {} defects {:?}", mesh.triangle_count(), defects.len(), defects.iter().take(3).collect::<Vec<_>>());
     let s = patch.surface();
     let n = 12;
     for k in 0..mesh.triangle_count() {
