@@ -471,6 +471,31 @@ pub enum EvalError {
         /// The allowed range.
         max: f64,
     },
+    /// A caller-provided buffer has the wrong length (grid and batch evaluation).
+    BufferSize {
+        /// Which buffer (`"points"`, `"normals"`, `"uvs"`).
+        buffer: &'static str,
+        /// The length needed.
+        expected: usize,
+        /// The length given.
+        actual: usize,
+    },
+    /// A grid so large that its flat buffer length `3 * us * vs` overflows `usize`.
+    TooManyPoints {
+        /// Number of u values.
+        us: usize,
+        /// Number of v values.
+        vs: usize,
+    },
+    /// A knot cannot be inserted ([`crate::Patch::insert_knot`]).
+    KnotInsertion {
+        /// `"u"` or `"v"`.
+        parameter: &'static str,
+        /// The knot value given.
+        value: f64,
+        /// Why not, e.g. "must lie strictly inside the knot range (0, 1)".
+        detail: String,
+    },
 }
 
 impl fmt::Display for EvalError {
@@ -485,6 +510,15 @@ impl fmt::Display for EvalError {
                 f,
                 "{parameter} = {value} is outside the active range [{min}, {max}]"
             ),
+            EvalError::BufferSize { buffer, expected, actual } => {
+                write!(f, "the {buffer} buffer holds {actual} values, {expected} are needed")
+            }
+            EvalError::TooManyPoints { us, vs } => {
+                write!(f, "a grid of {us} x {vs} points is too large to address")
+            }
+            EvalError::KnotInsertion { parameter, value, detail } => {
+                write!(f, "cannot insert {parameter} = {value}: it {detail}")
+            }
         }
     }
 }
