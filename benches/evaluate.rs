@@ -124,22 +124,31 @@ fn summary() {
     let ts = params();
     let mut pts = vec![DVec3::ZERO; N * N];
     let mut nrm = vec![DVec3::ZERO; N * N];
+    // Wall: best of 15. CPU: the kernel's schedstat counter only advances at scheduler ticks
+    // and switches, so it is read over a window of many runs (>= 0.3 s of CPU time) and averaged.
     let best = |f: &mut dyn FnMut()| {
-        let (mut wall, mut cpu) = (Duration::MAX.as_secs_f64(), f64::MAX);
+        let mut wall = f64::MAX;
         for _ in 0..15 {
-            let (t, c) = (Instant::now(), thread_cpu_seconds());
+            let t = Instant::now();
             f();
             wall = wall.min(t.elapsed().as_secs_f64());
-            if let (Some(c0), Some(c1)) = (c, thread_cpu_seconds()) {
-                cpu = cpu.min(c1 - c0);
-            }
         }
         let m = (N * N) as f64 / 1e6;
-        format!(
-            "{:8.1} M points/s wall, {:8.1} M points/s CPU time",
-            m / wall,
-            m / cpu
-        )
+        let cpu = thread_cpu_seconds().map(|c0| {
+            let (mut runs, start) = (0u32, Instant::now());
+            loop {
+                f();
+                runs += 1;
+                let c = thread_cpu_seconds().unwrap_or(c0) - c0;
+                if c >= 0.3 || start.elapsed() > Duration::from_secs(20) {
+                    break m * runs as f64 / c;
+                }
+            }
+        });
+        match cpu {
+            Some(c) => format!("{:8.1} M points/s wall (best of 15), {:8.1} M points/s CPU time (mean)", m / wall, c),
+            None => format!("{:8.1} M points/s wall (best of 15)", m / wall),
+        }
     };
     let a = best(&mut || {
         poly.surface()
@@ -161,7 +170,7 @@ fn summary() {
             .evaluate_grid(&ts, &ts, &mut pts, Some(&mut nrm))
             .unwrap()
     });
-    println!("\nsummary (best of 15, 1000x1000 grid, 8x8 bicubic, one thread):");
+    println!("\nsummary (1000x1000 grid, 8x8 bicubic, one thread):");
     println!("  positions                  {a}");
     println!("  rational positions         {b}");
     println!("  positions + normals        {c}");
