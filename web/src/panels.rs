@@ -13,29 +13,30 @@ use crate::EXAMPLES;
 /// The top menu bar.
 pub fn menu_bar(ui: &mut Ui, app: &mut EditorApp, cmds: &mut Vec<Command>) {
     egui::MenuBar::new().ui(ui, |ui| {
+        let rects = &mut app.rects;
+        let valid = app.editor.patch().is_some();
         let r = ui.menu_button("File", |ui| {
-            if ui.button("Open JSON…").clicked() {
-                cmds.push(Command::Open);
-            }
-            if ui.button("Save JSON").clicked() {
-                cmds.push(Command::SaveJson);
-            }
+            let mut item = |ui: &mut Ui, name: &str, text: &str, enabled: bool, cmd: Command| {
+                let r = ui.add_enabled(enabled, egui::Button::new(text));
+                rects.insert(name.into(), r.rect);
+                if r.clicked() {
+                    cmds.push(cmd);
+                }
+            };
+            item(ui, "file_open", "Open JSON…", true, Command::Open);
+            item(ui, "file_save", "Save JSON", true, Command::SaveJson);
             ui.separator();
-            let valid = app.editor.patch().is_some();
-            if ui.add_enabled(valid, egui::Button::new("Export mesh (OBJ)")).clicked() {
-                cmds.push(Command::ExportObj);
-            }
-            if ui.add_enabled(valid, egui::Button::new("Export mesh (GLB)")).clicked() {
-                cmds.push(Command::ExportGlb);
-            }
-            if ui.add_enabled(valid, egui::Button::new("Export diagram (PNG)")).clicked() {
-                cmds.push(Command::ExportPng);
-            }
+            item(ui, "file_obj", "Export mesh (OBJ)", valid, Command::ExportObj);
+            item(ui, "file_glb", "Export mesh (GLB)", valid, Command::ExportGlb);
+            item(ui, "file_png", "Export diagram (PNG)", valid, Command::ExportPng);
         });
         app.rects.insert("menu_file".into(), r.response.rect);
+        let rects = &mut app.rects;
         let r = ui.menu_button("Examples", |ui| {
             for (name, _) in EXAMPLES {
-                if ui.button(*name).clicked() {
+                let r = ui.button(*name);
+                rects.insert(format!("example_{name}"), r.rect);
+                if r.clicked() {
                     cmds.push(Command::LoadExample((*name).to_string()));
                 }
             }
@@ -231,7 +232,7 @@ fn points_ui(ui: &mut Ui, app: &mut EditorApp) {
                 }
                 let mut changed = false;
                 for (c, v) in p.iter_mut().enumerate() {
-                    let dv = egui::DragValue::new(v).speed(if c == 3 { 0.01 } else { 0.01 }).max_decimals(5);
+                    let dv = egui::DragValue::new(v).speed(0.01).max_decimals(5);
                     let dv = if c == 3 { dv.range(0.01..=100.0) } else { dv };
                     changed |= ui.add(dv).changed();
                 }
@@ -372,10 +373,9 @@ pub fn validation(ui: &mut Ui, app: &mut EditorApp) {
         }
     });
     egui::ScrollArea::vertical().id_salt("val").show(ui, |ui| {
-        let mut k = 0;
         let items = report.errors.iter().map(|e| (true, e.attribute.clone(), e.index, e.to_string()))
             .chain(report.warnings.iter().map(|w| (false, w.attribute.clone(), w.index, w.to_string())));
-        for (is_err, attribute, index, text) in items {
+        for (k, (is_err, attribute, index, text)) in items.enumerate() {
             let color = if is_err { Color32::from_rgb(0xff, 0x70, 0x70) } else { Color32::from_rgb(0xe0, 0xb0, 0x30) };
             let sel = app.editor.selection.as_ref().is_some_and(|s| s.attribute == attribute && s.index == index);
             let r = ui.selectable_label(sel, RichText::new(text).color(color));
@@ -383,7 +383,6 @@ pub fn validation(ui: &mut Ui, app: &mut EditorApp) {
             if r.clicked() {
                 app.editor.selection = Some(Selection { attribute, index });
             }
-            k += 1;
         }
     });
 }
