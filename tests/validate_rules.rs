@@ -65,13 +65,13 @@ fn required_attributes() {
 
 #[test]
 fn huge_counts_fail_fast_without_allocating() {
-    // nu * nv = 1e12 points would be 24 TB; this must be one quick error.
+    // nu * nv = 1e12 points would be 24 TB: the limit error comes before any allocation (an
+    // attempt to allocate would abort the test process). No wall-clock assertion: timing is for
+    // benchmarks, not unit tests.
     let v = with(&with(&plain(), "nu", json!(1_000_000)), "nv", json!(1_000_000));
-    let start = std::time::Instant::now();
     let (a, _, k) = one_error(&v);
     assert_eq!(a, "nu");
     assert!(matches!(k, K::LimitExceeded { value: 1_000_000_000_000, .. }), "{k:?}");
-    assert!(start.elapsed().as_secs() < 2);
     // A trim n and an ncurves entry beyond their limits, and a sum of ncurves beyond the total.
     let t = with_item(&square_trim(1), "trimcurves.n", 0, json!(1e11));
     assert!(matches!(one_error(&t), (a, Some(0), K::LimitExceeded { .. }) if a == "trimcurves.n"));

@@ -10,12 +10,11 @@
 //! Loops may cross each other and may touch or cross the range sides; they are inserted with
 //! spade's `add_constraint_and_split`, which splits at crossings instead of panicking.
 //!
-//! Classification: faces are grouped into regions connected across non-constraint edges. Every
-//! region lies on one side of every polyline, so one point decides it: the centroid of its
-//! largest face, classified with [`TrimRegion::contains`] (the crate's single rule).
+//! Classification: every face is classified at its centroid with [`TrimRegion::contains`] (the
+//! crate's single rule); faces never straddle a constraint, so the centroid decides the face.
 
 use glam::DVec2;
-use spade::handles::{FixedFaceHandle, FixedVertexHandle, InnerTag};
+use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 use crate::trim::TrimRegion;
@@ -137,50 +136,19 @@ impl TrimCdt {
 
     /// Labels every face (by spade's face index): `Some(true)` kept, `Some(false)` removed,
     /// `None` for the outer face.
+    ///
+    /// Every inner face is classified on its own, at its centroid, with
+    /// [`TrimRegion::contains`] (the crate's single rule). Faces never straddle a constraint, so
+    /// the centroid decides the whole face; classifying each face (rather than one point per
+    /// region of faces connected across non-constraint edges) stays right even where clipping a
+    /// loop to the range leaves a region open.
     pub fn classify(&self, region: &TrimRegion) -> Vec<Option<bool>> {
-        let nf = self.cdt.num_all_faces();
-        let mut comp = vec![u32::MAX; nf];
-        let mut reps: Vec<(FixedFaceHandle<InnerTag>, f64)> = Vec::new();
-        let mut stack = Vec::new();
+        let mut labels = vec![None; self.cdt.num_all_faces()];
         for face in self.cdt.inner_faces() {
-            let start = face.fix().index();
-            if comp[start] != u32::MAX {
-                continue;
-            }
-            let id = reps.len() as u32;
-            reps.push((face.fix(), -1.0));
-            comp[start] = id;
-            stack.push(face.fix());
-            while let Some(f) = stack.pop() {
-                let fh = self.cdt.face(f);
-                let area = fh.area();
-                let r = &mut reps[id as usize];
-                if area > r.1 {
-                    *r = (f, area);
-                }
-                for e in fh.adjacent_edges() {
-                    if self.cdt.is_constraint_edge(e.fix().as_undirected()) {
-                        continue;
-                    }
-                    if let Some(g) = e.rev().face().as_inner() {
-                        let gi = g.fix().index();
-                        if comp[gi] == u32::MAX {
-                            comp[gi] = id;
-                            stack.push(g.fix());
-                        }
-                    }
-                }
-            }
+            let [a, b, c] = face.vertices().map(|v| v.data().uv);
+            labels[face.fix().index()] = Some(region.contains((a + b + c) / 3.0));
         }
-        let kept: Vec<bool> = reps
-            .iter()
-            .map(|&(fi, _)| {
-                let f = self.cdt.face(fi);
-                let [a, b, c] = f.vertices().map(|v| v.data().uv);
-                region.contains((a + b + c) / 3.0)
-            })
-            .collect();
-        comp.iter().map(|&c| if c == u32::MAX { None } else { Some(kept[c as usize]) }).collect()
+        labels
     }
 }
 

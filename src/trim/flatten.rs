@@ -83,10 +83,19 @@ fn needs_split(
     if a.p3.distance(b.p3) > c.max_edge {
         return true;
     }
+    let (ur, vr) = (surface.u_range(), surface.v_range());
+    let lo = DVec2::new(ur.min, vr.min);
+    let hi = DVec2::new(ur.max, vr.max);
+    let box_dist = |p: DVec2| (lo - p).max(p - hi).max(DVec2::ZERO).length();
+    let far = box_dist(a.uv).min(box_dist(b.uv));
     for s in [0.5, 0.25, 0.75] {
         let t = a.t + (b.t - a.t) * s;
         let uv = eval(t);
-        if dist_to_segment2(uv, a.uv, b.uv) > c.tol_uv {
+        // Away from the active range the uv error only has to stay below a quarter of the
+        // distance to it: the polyline then never enters the range where the curve does not, so
+        // no point of the range changes side, and a huge loop far outside stays cheap.
+        let tol_uv = c.tol_uv.max(0.25 * far.min(box_dist(uv)));
+        if dist_to_segment2(uv, a.uv, b.uv) > tol_uv {
             return true;
         }
         let p = surface_point(surface, uv);
