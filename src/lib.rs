@@ -5,7 +5,7 @@
 //! `umin`..`vmax`, `P` or `Pw`, `trimcurves.*`), and draw their trim diagrams.
 //!
 //! The pipeline: JSON text ([`json`]) → [`RawPatch`] → validation ([`validate`]) → [`Patch`]
-//! → evaluation ([`Surface::evaluate`]) → trim loops ([`trim`]) → tessellation ([`tessellate`])
+//! → evaluation ([`Surface::evaluate`]) → trim loops ([`trim`]) → tessellation ([`tessellate()`](crate::tessellate::tessellate))
 //! → [`mesh`] exports; [`diagram`] draws the parameter space.
 //!
 //! ```

@@ -20,7 +20,7 @@ pub struct Mesh {
     /// Three vertex indices per triangle, counter-clockwise in (u, v).
     pub indices: Vec<u32>,
     /// The largest deviation between the mesh and the surface measured by the tessellator
-    /// (model units; see [`crate::tessellate`'s tolerance section](crate::tessellate)).
+    /// (model units; see [`crate::tessellate`'s tolerance section](mod@crate::tessellate)).
     pub max_deviation: f64,
     /// The tolerance the mesh was made for (model units).
     pub tolerance: f64,

@@ -335,7 +335,7 @@ pub struct DiagramOptions {
     /// Where the kept-region fill comes from. Default [`FillSource::Region`]. (The mesh
     /// wireframe layer always shows the mesh, so a difference between the two would show.)
     pub fill_source: FillSource,
-    /// The tolerance (model units, as in [`crate::tessellate`] and [`crate::trim`]) of the
+    /// The tolerance (model units, as in [`crate::tessellate`](mod@crate::tessellate) and [`crate::trim`]) of the
     /// flattened loops of the fill and of the mesh. `None` (the default) picks about half a
     /// pixel: half the control-point bounding-box diagonal divided by the plot's larger side in
     /// pixels.
