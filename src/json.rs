@@ -542,7 +542,8 @@ fn store(raw: &mut RawPatch, name: &'static str, field: Field, errors: &mut Vec<
     }
 }
 
-fn scalar_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<f64> {
+/// The field of `raw` that holds the scalar attribute `name` (shared with the JS reader).
+pub(crate) fn scalar_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<f64> {
     match name {
         "nu" => &mut raw.nu,
         "nv" => &mut raw.nv,
@@ -556,7 +557,8 @@ fn scalar_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<f64> {
     }
 }
 
-fn array_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<Vec<f64>> {
+/// The field of `raw` that holds the array attribute `name` (shared with the JS reader).
+pub(crate) fn array_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<Vec<f64>> {
     let t: &mut RawTrim = &mut raw.trim;
     match name {
         "uknot" => &mut raw.uknot,

@@ -13,7 +13,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use crate::error::{ParseError, ValidationError, ValidationErrorKind as K};
-use crate::json::{suggest, ATTRIBUTE_NAMES};
+use crate::json::{array_slot, is_scalar_attribute as is_scalar, scalar_slot, suggest, ATTRIBUTE_NAMES};
 use crate::limits;
 use crate::model::RawPatch;
 
@@ -296,43 +296,3 @@ pub(crate) fn type_phrase(v: &JsValue) -> String {
     top_type_name(v).to_string()
 }
 
-fn is_scalar(name: &str) -> bool {
-    matches!(
-        name,
-        "nu" | "nv" | "uorder" | "vorder" | "umin" | "umax" | "vmin" | "vmax" | "trimcurves.nloops"
-    )
-}
-
-fn scalar_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<f64> {
-    match name {
-        "nu" => &mut raw.nu,
-        "nv" => &mut raw.nv,
-        "uorder" => &mut raw.uorder,
-        "vorder" => &mut raw.vorder,
-        "umin" => &mut raw.umin,
-        "umax" => &mut raw.umax,
-        "vmin" => &mut raw.vmin,
-        "vmax" => &mut raw.vmax,
-        _ => &mut raw.trim.nloops,
-    }
-}
-
-fn array_slot<'a>(raw: &'a mut RawPatch, name: &str) -> &'a mut Option<Vec<f64>> {
-    let t = &mut raw.trim;
-    match name {
-        "uknot" => &mut raw.uknot,
-        "vknot" => &mut raw.vknot,
-        "P" => &mut raw.p,
-        "Pw" => &mut raw.pw,
-        "trimcurves.ncurves" => &mut t.ncurves,
-        "trimcurves.n" => &mut t.n,
-        "trimcurves.order" => &mut t.order,
-        "trimcurves.knot" => &mut t.knot,
-        "trimcurves.min" => &mut t.min,
-        "trimcurves.max" => &mut t.max,
-        "trimcurves.u" => &mut t.u,
-        "trimcurves.v" => &mut t.v,
-        "trimcurves.w" => &mut t.w,
-        _ => &mut t.sense,
-    }
-}
