@@ -1,13 +1,75 @@
-//! Profiling aid: tessellates a patch N times (`cargo run --release --example tess_loop -- PATCH N`).
+//! Profiling aid: `cargo run --release --example tess_loop -- PATCH [N] [T_SCALE]` tessellates a
+//! patch N times at T_SCALE x the default tolerance and prints the figures.
 use nurbs_patch::{tessellate, Patch, TessellateOptions};
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let patch = Patch::from_json(&std::fs::read_to_string(&args[1]).unwrap()).unwrap();
-    let n: usize = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(1000);
-    let mut tris = 0;
+    let text = std::fs::read_to_string(&args[1]).unwrap();
+    let n: usize = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(2000);
+    let scale: f64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1.0);
+    let patch = Patch::from_json(&text).unwrap();
+    let t = nurbs_patch::default_tolerance(patch.surface()) * scale;
+    let opts = TessellateOptions::DEFAULT.with_tolerance(t);
+    let m = tessellate(&patch, &opts).unwrap();
+    let (start, c0) = (std::time::Instant::now(), cpu());
     for _ in 0..n {
-        tris += tessellate(&patch, &TessellateOptions::DEFAULT).unwrap().triangle_count();
+        std::hint::black_box(tessellate(&patch, &opts).unwrap());
     }
-    println!("{tris}");
+    let el = start.elapsed().as_secs_f64() / n as f64;
+    let cpu_ms = (cpu() - c0) / n as f64 * 1e3;
+    println!(
+        "{} tris, {} verts, dev {:.3} T (dense {:.3} T), wall {:.3} ms, thread CPU {cpu_ms:.3} ms",
+        m.triangle_count(),
+        m.vertex_count(),
+        m.max_deviation / t,
+        dense_deviation(&patch, &m) / t,
+        el * 1e3
+    );
+    let (amin, share) = angles(&m);
+    println!("    smallest angle {amin:.1} deg, {:.1}% of triangles below 20 deg", share * 100.0);
+}
+
+/// Largest deviation over a 16-step barycentric grid of every triangle.
+fn dense_deviation(patch: &Patch, mesh: &nurbs_patch::Mesh) -> f64 {
+    let s = patch.surface();
+    let n = 16;
+    let mut worst = 0.0f64;
+    for t in mesh.indices.chunks_exact(3) {
+        let p = [t[0], t[1], t[2]].map(|i| glam::DVec3::from(mesh.positions[i as usize]));
+        let uv = [t[0], t[1], t[2]].map(|i| glam::DVec2::from(mesh.uvs[i as usize]));
+        for i in 0..=n {
+            for j in 0..=(n - i) {
+                let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
+                let c = 1.0 - a - b;
+                let q = uv[0] * a + uv[1] * b + uv[2] * c;
+                let x = p[0] * a + p[1] * b + p[2] * c;
+                worst = worst.max(s.evaluate_unchecked(q.x, q.y).point.distance(x));
+            }
+        }
+    }
+    worst
+}
+
+/// Smallest 3D angle (degrees) and the share of triangles with an angle below 20 degrees.
+fn angles(mesh: &nurbs_patch::Mesh) -> (f64, f64) {
+    let mut min = 180.0f64;
+    let mut below = 0usize;
+    for t in mesh.indices.chunks_exact(3) {
+        let p = [t[0], t[1], t[2]].map(|i| glam::DVec3::from(mesh.positions[i as usize]));
+        let mut m = 180.0f64;
+        for k in 0..3 {
+            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            m = m.min(a.angle_between(b).to_degrees());
+        }
+        min = min.min(m);
+        below += usize::from(m < 20.0);
+    }
+    (min, below as f64 / (mesh.indices.len() / 3).max(1) as f64)
+}
+
+/// CPU seconds of this thread (Linux; 0 elsewhere).
+fn cpu() -> f64 {
+    let s = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+    let rest = s.rfind(')').map_or("", |i| &s[i + 2..]);
+    let f: Vec<f64> = rest.split_whitespace().map(|x| x.parse().unwrap_or(0.0)).collect();
+    (f.get(11).unwrap_or(&0.0) + f.get(12).unwrap_or(&0.0)) / 100.0
 }

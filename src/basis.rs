@@ -246,6 +246,33 @@ fn basis_funs_ders1_impl<const M: usize>(k: &[f64], p: usize, span: usize, t: f6
     der[p] = pf * prev;
 }
 
+/// A2.2 for a fixed order `ORD` (degree `ORD - 1`), fully unrolled by the compiler: the same
+/// operations in the same order as [`KnotVector::basis_funs`], so the same values to the bit.
+/// `span` must be a valid span of `k` for this order.
+#[inline(always)]
+pub(crate) fn basis_funs_fixed<const ORD: usize>(k: &[f64], span: usize, t: f64) -> [f64; ORD] {
+    let p = ORD - 1;
+    // The 2p knots around the span: w[i] = k[span + 1 - p + i]; one bounds check.
+    let w = &k[span + 1 - p..span + 1 + p];
+    let mut left = [0.0f64; ORD];
+    let mut right = [0.0f64; ORD];
+    let mut out = [0.0f64; ORD];
+    out[0] = 1.0;
+    for j in 1..ORD {
+        left[j] = t - w[p - j];
+        right[j] = w[p - 1 + j] - t;
+        let mut saved = 0.0;
+        for r in 0..j {
+            let denom = right[r + 1] + left[j - r];
+            let temp = if denom != 0.0 { out[r] / denom } else { 0.0 };
+            out[r] = saved + right[r + 1] * temp;
+            saved = left[j - r] * temp;
+        }
+        out[j] = saved;
+    }
+    out
+}
+
 /// A2.2 with scratch arrays of size `M` (`M > p`).
 fn basis_funs_impl<const M: usize>(k: &[f64], p: usize, span: usize, t: f64, out: &mut [f64]) {
     let mut left = [0.0f64; M];

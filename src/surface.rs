@@ -234,6 +234,45 @@ impl Surface {
     #[must_use]
     pub fn point_unchecked(&self, u: f64, v: f64) -> DVec3 {
         let (su, sv) = self.spans(u, v);
+        // Unrolled kernels for the common orders (same arithmetic, so the same values).
+        let acc = match (self.u.order, self.v.order) {
+            (4, 4) => self.point_fixed::<4, 4>(su, sv, u, v),
+            (3, 3) => self.point_fixed::<3, 3>(su, sv, u, v),
+            (2, 2) => self.point_fixed::<2, 2>(su, sv, u, v),
+            (4, 2) => self.point_fixed::<4, 2>(su, sv, u, v),
+            (2, 4) => self.point_fixed::<2, 4>(su, sv, u, v),
+            (3, 2) => self.point_fixed::<3, 2>(su, sv, u, v),
+            (2, 3) => self.point_fixed::<2, 3>(su, sv, u, v),
+            _ => self.point_any(su, sv, u, v),
+        };
+        if self.rational {
+            acc.truncate() / acc.w
+        } else {
+            acc.truncate()
+        }
+    }
+
+    /// The homogeneous point for fixed orders `PU`, `PV` (spans already found).
+    #[inline(always)]
+    fn point_fixed<const PU: usize, const PV: usize>(&self, su: usize, sv: usize, u: f64, v: f64) -> DVec4 {
+        let nu = crate::basis::basis_funs_fixed::<PU>(&self.u.knots, su, u);
+        let nv = crate::basis::basis_funs_fixed::<PV>(&self.v.knots, sv, v);
+        let nuc = self.u.count;
+        let mut acc = DVec4::ZERO;
+        for (l, &bv) in nv.iter().enumerate() {
+            let row = (sv + 1 - PV + l) * nuc + (su + 1 - PU);
+            let ctrl = &self.ctrl[row..row + PU];
+            let mut tmp = DVec4::ZERO;
+            for k in 0..PU {
+                tmp += ctrl[k] * nu[k];
+            }
+            acc += tmp * bv;
+        }
+        acc
+    }
+
+    /// The homogeneous point for any orders (spans already found).
+    fn point_any(&self, su: usize, sv: usize, u: f64, v: f64) -> DVec4 {
         let (pu, pv) = (self.u.order, self.v.order);
         let mut nu = [0.0; MAX_ORDER];
         let mut nv = [0.0; MAX_ORDER];
@@ -250,11 +289,7 @@ impl Surface {
             }
             acc += tmp * nv[l];
         }
-        if self.rational {
-            acc.truncate() / acc.w
-        } else {
-            acc.truncate()
-        }
+        acc
     }
 
     /// Derivatives up to order `nd` (0..=2; higher entries zero) without the range check.

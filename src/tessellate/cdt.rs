@@ -6,9 +6,12 @@
 //! well-shaped in 3D even when the parameterisation is stretched. Triangles stay
 //! counter-clockwise because both scale factors are positive.
 //!
-//! Constraints: the range sides (flattened), then every loop segment clipped to the range.
-//! Loops may cross each other and may touch or cross the range sides; they are inserted with
-//! spade's `add_constraint_and_split`, which splits at crossings instead of panicking.
+//! Construction ([`CdtInput`]): every constraint vertex and edge is gathered first (loop segments
+//! clipped to the range, crease lines, the flattened range sides with every point where a loop
+//! or crease meets a side merged into them), then loaded in one go with spade's
+//! `try_bulk_load_cdt` together with the interior seed points. Loops may cross each other; the
+//! constraints the bulk load reports as conflicting are then added with
+//! `add_constraint_and_split`, which splits at crossings instead of panicking.
 //!
 //! Classification: every face is classified at its centroid with [`TrimRegion::contains`] (the
 //! crate's single rule); faces never straddle a constraint, so the centroid decides the face.
@@ -45,7 +48,10 @@ pub(crate) struct Scaling {
 impl Scaling {
     pub fn to_plane(&self, uv: DVec2) -> Point2<f64> {
         let p = (uv - self.origin) * self.scale;
-        Point2::new(p.x, p.y)
+        // spade rejects non-zero magnitudes below 2^-142; such offsets are far below any
+        // meaningful resolution of a plane spanning about 1.
+        let flush = |x: f64| if x.abs() < 1e-40 { 0.0 } else { x };
+        Point2::new(flush(p.x), flush(p.y))
     }
     pub fn to_uv(&self, p: Point2<f64>) -> DVec2 {
         self.origin + DVec2::new(p.x, p.y) / self.scale
@@ -62,76 +68,9 @@ pub(crate) struct TrimCdt {
 }
 
 impl TrimCdt {
-    /// A new empty CDT with the given scaling.
-    pub fn new(scaling: Scaling) -> Self {
-        TrimCdt { cdt: Cdt::new(), scaling }
-    }
-
     /// Inserts a vertex at `uv` (an existing vertex at the same position is reused).
     pub fn insert(&mut self, uv: DVec2) -> Option<FixedVertexHandle> {
         self.cdt.insert(self.scaling.vertex(uv)).ok()
-    }
-
-    /// Adds the constraint `a -> b`, splitting it (and whatever it crosses) at crossings.
-    pub fn constrain(&mut self, a: FixedVertexHandle, b: FixedVertexHandle) {
-        if a == b {
-            return;
-        }
-        let s = self.scaling;
-        self.cdt.add_constraint_and_split(a, b, |p| TrimVertex { pos: p, uv: s.to_uv(p) });
-    }
-
-    /// Inserts the closed chain of range-side points (counter-clockwise, corners included).
-    pub fn add_range_boundary(&mut self, chain: &[DVec2]) {
-        let handles: Vec<Option<FixedVertexHandle>> = chain.iter().map(|&p| self.insert(p)).collect();
-        let n = handles.len();
-        for i in 0..n {
-            if let (Some(a), Some(b)) = (handles[i], handles[(i + 1) % n]) {
-                self.constrain(a, b);
-            }
-        }
-    }
-
-    /// Inserts an open polyline as constraints (its points must lie in the range).
-    pub fn add_polyline(&mut self, pts: &[DVec2]) {
-        let mut prev = None;
-        for &p in pts {
-            let h = self.insert(p);
-            if let (Some(a), Some(b)) = (prev, h) {
-                self.constrain(a, b);
-            }
-            prev = h;
-        }
-    }
-
-    /// Inserts every loop of `region` clipped to the active range as constraints.
-    pub fn add_loops(&mut self, region: &TrimRegion) {
-        let (ur, vr) = region.range();
-        let lo = DVec2::new(ur.min, vr.min);
-        let hi = DVec2::new(ur.max, vr.max);
-        for l in region.loops() {
-            let n = l.points.len();
-            if n < 2 {
-                continue;
-            }
-            let mut prev: Option<(DVec2, FixedVertexHandle)> = None;
-            for i in 0..n {
-                let (a, b) = (l.points[i], l.points[(i + 1) % n]);
-                let Some((ca, cb)) = clip_segment(a, b, lo, hi) else {
-                    prev = None;
-                    continue;
-                };
-                let ha = match prev {
-                    Some((p, h)) if p == ca => Some(h),
-                    _ => self.insert(ca),
-                };
-                let hb = self.insert(cb);
-                if let (Some(ha), Some(hb)) = (ha, hb) {
-                    self.constrain(ha, hb);
-                }
-                prev = hb.map(|h| (cb, h));
-            }
-        }
     }
 
     /// Labels every face (by spade's face index): `Some(true)` kept, `Some(false)` removed,
@@ -149,6 +88,142 @@ impl TrimCdt {
             labels[face.fix().index()] = Some(region.contains((a + b + c) / 3.0));
         }
         labels
+    }
+}
+
+/// The vertices and constraint edges of a CDT, gathered before one bulk load.
+pub(crate) struct CdtInput {
+    lo: DVec2,
+    hi: DVec2,
+    verts: Vec<DVec2>,
+    edges: Vec<[usize; 2]>,
+    /// Points where loops and creases meet the range sides: merged into the side chains.
+    side_points: Vec<DVec2>,
+}
+
+impl CdtInput {
+    /// An empty input for the active range `[lo, hi]`.
+    pub fn new(lo: DVec2, hi: DVec2) -> Self {
+        CdtInput { lo, hi, verts: Vec::new(), edges: Vec::new(), side_points: Vec::new() }
+    }
+
+    fn on_side(&self, p: DVec2) -> bool {
+        p.x == self.lo.x || p.x == self.hi.x || p.y == self.lo.y || p.y == self.hi.y
+    }
+
+    /// Whether `a b` runs along one range side (the side is a constraint already).
+    fn along_side(&self, a: DVec2, b: DVec2) -> bool {
+        (a.x == b.x && (a.x == self.lo.x || a.x == self.hi.x))
+            || (a.y == b.y && (a.y == self.lo.y || a.y == self.hi.y))
+    }
+
+    /// Adds the constraint `a -> b` (points in the range); `prev` is the previous end point and
+    /// its vertex index, reused when `a` equals it. Returns the new end point.
+    fn segment(&mut self, prev: Option<(DVec2, usize)>, a: DVec2, b: DVec2) -> Option<(DVec2, usize)> {
+        for p in [a, b] {
+            if self.on_side(p) {
+                self.side_points.push(p);
+            }
+        }
+        if a == b || self.along_side(a, b) {
+            return None;
+        }
+        let ia = match prev {
+            Some((p, i)) if p == a => i,
+            _ => {
+                self.verts.push(a);
+                self.verts.len() - 1
+            }
+        };
+        self.verts.push(b);
+        let ib = self.verts.len() - 1;
+        self.edges.push([ia, ib]);
+        Some((b, ib))
+    }
+
+    /// Adds every loop of `region`, clipped to the active range, as constraints.
+    pub fn add_loops(&mut self, region: &TrimRegion) {
+        for l in region.loops() {
+            let n = l.points.len();
+            if n < 2 {
+                continue;
+            }
+            let mut prev = None;
+            for i in 0..n {
+                let (a, b) = (l.points[i], l.points[(i + 1) % n]);
+                prev = match clip_segment(a, b, self.lo, self.hi) {
+                    Some((ca, cb)) => self.segment(prev, ca, cb),
+                    None => None,
+                };
+            }
+        }
+    }
+
+    /// Adds an open polyline (points in the range) as constraints.
+    pub fn add_polyline(&mut self, pts: &[DVec2]) {
+        let mut prev = None;
+        for w in pts.windows(2) {
+            prev = self.segment(prev, w[0], w[1]);
+        }
+    }
+
+    /// Adds the range boundary: `sides[k]` are the points of side `k` (bottom, right, top, left:
+    /// counter-clockwise, each from its first corner to the next), to which every point where a
+    /// loop or crease meets that side is added. Call after the loops and creases.
+    pub fn add_range_boundary(&mut self, sides: [&[DVec2]; 4]) {
+        let mut chain: Vec<DVec2> = Vec::new();
+        for (k, side) in sides.iter().enumerate() {
+            let mut pts: Vec<DVec2> = side.to_vec();
+            let on = |p: &DVec2| match k {
+                0 => p.y == self.lo.y,
+                1 => p.x == self.hi.x,
+                2 => p.y == self.hi.y,
+                _ => p.x == self.lo.x,
+            };
+            pts.extend(self.side_points.iter().filter(|p| on(p)));
+            // Sort along the side's direction, then drop repeats.
+            let key = |p: &DVec2| match k {
+                0 => p.x,
+                1 => p.y,
+                2 => -p.x,
+                _ => -p.y,
+            };
+            pts.sort_by(|a, b| key(a).total_cmp(&key(b)));
+            pts.dedup();
+            // The side's last point is the next side's first corner.
+            chain.extend(pts.iter().take(pts.len().saturating_sub(1)));
+        }
+        let first = self.verts.len();
+        self.verts.extend_from_slice(&chain);
+        let n = chain.len();
+        for i in 0..n {
+            self.edges.push([first + i, first + (i + 1) % n]);
+        }
+    }
+
+    /// The constraint segments (uv), e.g. to keep seed points away from them.
+    pub fn segments(&self) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+        self.edges.iter().map(|&[a, b]| (self.verts[a], self.verts[b]))
+    }
+
+    /// Bulk-loads the constraints and the `seeds` (interior points) into a CDT.
+    ///
+    /// # Errors
+    /// When spade rejects a vertex (a non-finite coordinate: not reachable for a valid patch).
+    pub fn triangulate(self, scaling: Scaling, seeds: &[DVec2]) -> Result<TrimCdt, String> {
+        let verts: Vec<TrimVertex> =
+            self.verts.iter().chain(seeds).map(|&uv| scaling.vertex(uv)).collect();
+        let mut conflicts = Vec::new();
+        let mut cdt = Cdt::try_bulk_load_cdt(verts, self.edges, |e| conflicts.push(e))
+            .map_err(|e| format!("triangulation rejected a vertex: {e:?}"))?;
+        // Constraints crossing earlier ones (loops that cross each other): split at crossings.
+        for [a, b] in conflicts {
+            let (a, b) = (FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b));
+            if a != b {
+                cdt.add_constraint_and_split(a, b, |p| TrimVertex { pos: p, uv: scaling.to_uv(p) });
+            }
+        }
+        Ok(TrimCdt { cdt, scaling })
     }
 }
 
@@ -247,17 +322,14 @@ pub(crate) fn scaling_for(surface: &crate::Surface) -> Scaling {
 /// Whether any part of the range is kept (for [`TrimRegion::is_empty`]).
 pub(crate) fn any_kept_area(region: &TrimRegion) -> bool {
     let (ur, vr) = region.range();
-    let s = Scaling {
-        origin: DVec2::new(ur.min, vr.min),
-        scale: DVec2::new(1.0 / ur.length(), 1.0 / vr.length()),
-    };
-    let mut t = TrimCdt::new(s);
-    t.add_range_boundary(&[
-        DVec2::new(ur.min, vr.min),
-        DVec2::new(ur.max, vr.min),
-        DVec2::new(ur.max, vr.max),
-        DVec2::new(ur.min, vr.max),
-    ]);
-    t.add_loops(region);
-    t.classify(region).iter().any(|k| *k == Some(true))
+    let (lo, hi) = (DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
+    let s = Scaling { origin: lo, scale: DVec2::new(1.0 / ur.length(), 1.0 / vr.length()) };
+    let mut input = CdtInput::new(lo, hi);
+    input.add_loops(region);
+    let c = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    input.add_range_boundary([&[c[0], c[1]], &[c[1], c[2]], &[c[2], c[3]], &[c[3], c[0]]]);
+    match input.triangulate(s, &[]) {
+        Ok(t) => t.classify(region).contains(&Some(true)),
+        Err(_) => false,
+    }
 }

@@ -27,6 +27,7 @@
 
 pub(crate) mod cdt;
 mod refine;
+mod seed;
 
 use std::fmt;
 

@@ -1,14 +1,17 @@
 //! Refinement of the kept triangles to the tolerance, and mesh extraction.
 //!
-//! Greedy Delaunay refinement in rounds: every kept triangle is measured (3D error at its edge
+//! The CDT starts with the constraints and the seed points ([`seed`](super::seed)). Greedy
+//! Delaunay refinement then runs in rounds: every kept triangle is measured (3D error at its edge
 //! midpoints and centroid, plus the quadratic error model those determine; results cached per
 //! edge and per triangle, since a triangle's error depends only on its vertices). Triangles
 //! above `SAFETY * tolerance` (or with a 3D edge longer than `max_edge`) propose a point: the
 //! midpoint of their worst interior edge (splitting it, so both neighbours improve) or their
 //! centroid. Proposals are taken worst first, at most one per vertex neighbourhood per round,
 //! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
-//! (no slivers from insertion order). Boundary edges are never split here: they were flattened
-//! to `BOUNDARY_FRACTION` of the target beforehand, so triangles along them can converge.
+//! (no slivers from insertion order). When no triangle is bad, every kept triangle is also
+//! measured at its edges' quarter points, and refinement resumes where that finds more error.
+//! Boundary edges are not split here: they were flattened to the target beforehand (bisected at
+//! the curve's `C(t_mid)`), with the same edge criterion this measure applies.
 
 use std::collections::HashMap;
 
@@ -16,14 +19,13 @@ use glam::{DVec2, DVec3};
 use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
 use spade::{CdtEdge, Triangulation};
 
-use super::cdt::{scaling_for, TrimCdt, TrimVertex};
+use super::cdt::{scaling_for, CdtInput, TrimCdt, TrimVertex};
+use super::seed::{seeds, Seeding};
 use super::{TessellateError, TessellateOptions};
 use crate::mesh::Mesh;
-use crate::model::Patch;
+use crate::model::{Patch, Surface};
 use crate::trim::{criteria_for, flatten_segment, surface_point, TrimRegion};
 
-/// Boundary polylines are flattened to this fraction of the refinement target.
-const BOUNDARY_FRACTION: f64 = 0.75;
 /// Upper bound on refinement rounds (each round inserts points into every bad neighbourhood).
 const MAX_ROUNDS: usize = 400;
 
@@ -33,6 +35,8 @@ struct Measure {
     /// uv where to insert a point if the triangle is bad.
     insert: Option<DVec2>,
     bad: bool,
+    /// Whether the edge quarter points are included.
+    full: bool,
 }
 
 pub(super) fn run(patch: &Patch, tol: f64, opts: &TessellateOptions) -> Result<Mesh, TessellateError> {
@@ -47,7 +51,8 @@ pub(super) fn run_with_region(
     let surface = patch.surface();
     let target = tol * TessellateOptions::SAFETY;
     let max_edge = opts.max_edge.unwrap_or(f64::INFINITY);
-    let crit = criteria_for(surface, target * BOUNDARY_FRACTION, opts.max_edge);
+    // Boundaries are flattened to the refinement target itself.
+    let crit = criteria_for(surface, target, opts.max_edge);
     let too_many = |needed: usize| TessellateError::TooManyTriangles { limit: opts.max_triangles, needed };
 
     let mut budget = opts.max_triangles.max(16);
@@ -56,24 +61,9 @@ pub(super) fn run_with_region(
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
     let (ur, vr) = (surface.u_range(), surface.v_range());
-    let corners = [
-        DVec2::new(ur.min, vr.min),
-        DVec2::new(ur.max, vr.min),
-        DVec2::new(ur.max, vr.max),
-        DVec2::new(ur.min, vr.max),
-    ];
-    let mut chain = Vec::new();
-    for k in 0..4 {
-        let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
-        chain.extend(side.iter().take(side.len().saturating_sub(1)).map(|p| p.uv));
-    }
-    if budget == 0 {
-        return Err(too_many(opts.max_triangles.saturating_add(1)));
-    }
-
-    let mut t = TrimCdt::new(scaling_for(surface));
-    t.add_range_boundary(&chain);
-    t.add_loops(&region);
+    let (lo, hi) = (DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
+    let mut input = CdtInput::new(lo, hi);
+    input.add_loops(&region);
     // C0 creases (interior knots of multiplicity >= degree) become constraint lines, so no
     // triangle straddles a kink.
     for (axis, kv) in [(0usize, surface.u_knots()), (1, surface.v_knots())] {
@@ -92,101 +82,32 @@ pub(super) fn run_with_region(
                     (DVec2::new(ur.min, ks[i]), DVec2::new(ur.max, ks[i]))
                 };
                 let line = flatten_segment(surface, a, b, &crit, &mut budget);
-                t.add_polyline(&line.iter().map(|p| p.uv).collect::<Vec<_>>());
+                input.add_polyline(&line.iter().map(|p| p.uv).collect::<Vec<_>>());
             }
             i = j;
         }
     }
+    let corners = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
+    let sides: Vec<Vec<DVec2>> = (0..4)
+        .map(|k| {
+            let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
+            side.iter().map(|p| p.uv).collect()
+        })
+        .collect();
+    input.add_range_boundary([&sides[0], &sides[1], &sides[2], &sides[3]]);
     if budget == 0 {
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
+    let scaling = scaling_for(surface);
+    let seeding = Seeding { surface, region: &region, scaling, target, max_edge };
+    let seeds = seeds(&seeding, input.segments(), opts.max_triangles / 2)
+        .map_err(|n| too_many(n.saturating_mul(2)))?;
+    let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;
 
-    let mut p3: Vec<DVec3> = Vec::new();
-    let mut mid_cache: HashMap<u64, EdgeErr, BuildFast> = HashMap::default();
-    let mut tri_cache: HashMap<[u32; 3], Measure, BuildFast> = HashMap::default();
-    fill_points(surface, &t, &mut p3);
-
-    // Initial classification; every kept face measured.
-    let labels = t.classify(&region);
-    let mut kept_count = 0usize;
-    let mut bad: Vec<(f64, [u32; 3], DVec2)> = Vec::new();
-    for f in t.cdt.inner_faces() {
-        if labels[f.fix().index()] != Some(true) {
-            continue;
-        }
-        kept_count += 1;
-        let (tri, con) = face_info(&t, f);
-        let m = measured(surface, &t, &p3, &mut mid_cache, &mut tri_cache, tri, con, target, max_edge);
-        if let (true, Some(uv)) = (m.bad, m.insert) {
-            bad.push((m.err, tri, uv));
-        }
-    }
-    if kept_count > opts.max_triangles {
-        return Err(too_many(kept_count));
-    }
-    let mut locked: Vec<u32> = vec![u32::MAX; p3.len()];
-    let mut next_bad = Vec::new();
-    let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::default();
-    for round in 0..MAX_ROUNDS as u32 {
-        if bad.is_empty() {
-            break;
-        }
-        bad.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut accepted: Vec<DVec2> = Vec::new();
-        next_bad.clear();
-        for &(err, tri, uv) in &bad {
-            if !face_exists(&t, tri) {
-                continue;
-            }
-            if tri.iter().any(|&v| locked[v as usize] == round) {
-                next_bad.push((err, tri, uv));
-                continue;
-            }
-            for &v in &tri {
-                locked[v as usize] = round;
-            }
-            accepted.push(uv);
-        }
-        let needed = kept_count.saturating_add(2 * accepted.len());
-        if needed > opts.max_triangles {
-            return Err(too_many(needed));
-        }
-        seen_round.clear();
-        for uv in accepted {
-            let before = t.cdt.num_vertices();
-            let Some(h) = t.insert(uv) else { continue };
-            if h.index() < before {
-                continue; // an existing vertex: nothing changed
-            }
-            kept_count += 2;
-            fill_points(surface, &t, &mut p3);
-            locked.resize(p3.len(), u32::MAX);
-            let faces: Vec<_> = t.cdt.vertex(h).out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
-            for f in faces {
-                let (tri, con) = face_info(&t, t.cdt.face(f));
-                if seen_round.insert(tri, ()).is_some() {
-                    continue;
-                }
-                let m = measured(surface, &t, &p3, &mut mid_cache, &mut tri_cache, tri, con, target, max_edge);
-                if let (true, Some(uv)) = (m.bad, m.insert) {
-                    next_bad.push((m.err, tri, uv));
-                }
-            }
-        }
-        std::mem::swap(&mut bad, &mut next_bad);
-    }
-
-    // Final classification (regions are unchanged by interior insertions, but faces moved).
-    let labels = t.classify(&region);
-    let mut kept: Vec<[u32; 3]> = Vec::new();
-    let mut max_dev = 0.0f64;
-    let faces: Vec<_> = t.cdt.inner_faces().filter(|f| labels[f.fix().index()] == Some(true)).map(|f| f.fix()).collect();
-    for f in faces {
-        let (tri, con) = face_info(&t, t.cdt.face(f));
-        let m = measured(surface, &t, &p3, &mut mid_cache, &mut tri_cache, tri, con, target, max_edge);
-        max_dev = max_dev.max(m.err);
-        kept.push(tri);
-    }
+    let mut r = Refiner::new(surface, t, &region, target, max_edge, opts.max_triangles);
+    r.run()?;
+    let (t, kept, max_dev) = (r.t, r.kept, r.max_dev);
+    let p3 = r.p3;
     // Extract the mesh.
     let mut remap = vec![u32::MAX; p3.len()];
     let mut mesh = Mesh { tolerance: tol, max_deviation: max_dev, ..Mesh::default() };
@@ -235,15 +156,6 @@ impl std::hash::Hasher for FastHasher {
 
 type BuildFast = std::hash::BuildHasherDefault<FastHasher>;
 
-/// Evaluates the surface at every vertex that has no point yet.
-fn fill_points(surface: &crate::Surface, t: &TrimCdt, p3: &mut Vec<DVec3>) {
-    let n = t.cdt.num_vertices();
-    for i in p3.len()..n {
-        let uv = t.cdt.vertex(FixedVertexHandle::from_index(i)).data().uv;
-        p3.push(surface_point(surface, uv));
-    }
-}
-
 /// A face's vertex indices (CCW) and the constraint flags of its edges `v0v1, v1v2, v2v0`.
 fn face_info(t: &TrimCdt, f: FaceHandle<'_, InnerTag, TrimVertex, (), CdtEdge<()>, ()>) -> ([u32; 3], [bool; 3]) {
     let es = f.adjacent_edges();
@@ -261,105 +173,316 @@ fn face_exists(t: &TrimCdt, tri: [u32; 3]) -> bool {
     }
 }
 
-/// The cached measure of a triangle (measured on first sight).
-fn measured(
-    surface: &crate::Surface,
-    t: &TrimCdt,
-    p3: &[DVec3],
-    mid_cache: &mut HashMap<u64, EdgeErr, BuildFast>,
-    tri_cache: &mut HashMap<[u32; 3], Measure, BuildFast>,
-    tri: [u32; 3],
-    con: [bool; 3],
+/// The key of the undirected edge `a b` (smaller index first).
+fn edge_key(a: u32, b: u32) -> u64 {
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    ((lo as u64) << 32) | hi as u64
+}
+
+/// The refinement state: the CDT, the surface points of its vertices, which faces are kept,
+/// and the measures cached per edge and per triangle (a triangle's error depends only on its
+/// vertices, so a cached measure stays right while the triangle exists).
+struct Refiner<'a> {
+    surface: &'a Surface,
+    region: &'a TrimRegion,
+    t: TrimCdt,
+    p3: Vec<DVec3>,
+    kept_face: Vec<bool>,
+    /// Error vector at each edge's midpoint.
+    mid: HashMap<u64, DVec3, BuildFast>,
+    /// Error lengths at each edge's quarter points (final check only).
+    quarter: HashMap<u64, [f64; 2], BuildFast>,
+    tris: HashMap<[u32; 3], Measure, BuildFast>,
     target: f64,
     max_edge: f64,
-) -> Measure {
-    // Rotate so the key is unique per triangle but keeps the CCW order.
-    let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
-    let key = [tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]];
-    if let Some(m) = tri_cache.get(&key) {
-        return *m;
+    max_triangles: usize,
+    /// Whether measures include the edge quarter points.
+    full: bool,
+    kept: Vec<[u32; 3]>,
+    max_dev: f64,
+}
+
+impl<'a> Refiner<'a> {
+    fn new(
+        surface: &'a Surface,
+        t: TrimCdt,
+        region: &'a TrimRegion,
+        target: f64,
+        max_edge: f64,
+        max_triangles: usize,
+    ) -> Self {
+        let n = t.cdt.num_vertices();
+        // Faces are classified once; refinement inserts points only inside kept faces (or on
+        // edges between them), and a Delaunay insertion only re-triangulates faces connected to
+        // the containing face across non-constraint edges, which lie on the same side of every
+        // loop: the new faces are kept too.
+        let kept_face = t.classify(region).iter().map(|k| *k == Some(true)).collect();
+        let mut r = Refiner {
+            surface,
+            region,
+            t,
+            p3: Vec::with_capacity(2 * n),
+            kept_face,
+            mid: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
+            quarter: HashMap::default(),
+            tris: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
+            target,
+            max_edge,
+            max_triangles,
+            full: false,
+            kept: Vec::new(),
+            max_dev: 0.0,
+        };
+        r.fill_points();
+        r
     }
-    let m = measure(surface, t, p3, mid_cache, tri, con, target, max_edge);
-    tri_cache.insert(key, m);
-    m
-}
 
-/// The error vectors at the quarter, mid and three-quarter points of an edge (`a -> b` in the
-/// direction of increasing vertex index, so both triangles share the entry).
-#[derive(Clone, Copy)]
-pub(crate) struct EdgeErr {
-    e: [DVec3; 3],
-}
+    /// Evaluates the surface at every vertex that has no point yet.
+    fn fill_points(&mut self) {
+        for i in self.p3.len()..self.t.cdt.num_vertices() {
+            let uv = self.t.cdt.vertex(FixedVertexHandle::from_index(i)).data().uv;
+            self.p3.push(surface_point(self.surface, uv));
+        }
+    }
 
-/// Measures one triangle (vertex indices in CCW order, constraint flags of its edges
-/// `v0v1, v1v2, v2v0`): 3D error at the quarter, mid and three-quarter points of each edge
-/// (cached per edge) and at the centroid, plus the quadratic model the edge midpoints determine
-/// at three interior points.
-fn measure(
-    surface: &crate::Surface,
-    t: &TrimCdt,
-    p3: &[DVec3],
-    mid_cache: &mut HashMap<u64, EdgeErr, BuildFast>,
-    tri: [u32; 3],
-    con: [bool; 3],
-    target: f64,
-    max_edge: f64,
-) -> Measure {
-    let uv = tri.map(|v| t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
-    let pl = tri.map(|v| t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).position());
-    let p = tri.map(|v| p3[v as usize]);
-    let area2 = (pl[1].x - pl[0].x) * (pl[2].y - pl[0].y) - (pl[1].y - pl[0].y) * (pl[2].x - pl[0].x);
-    const S: [f64; 3] = [0.25, 0.5, 0.75];
-    let mut e = [DVec3::ZERO; 3];
-    // (error length, uv) of the worst edge sample on a non-constraint edge.
-    let mut worst_edge = (0.0f64, DVec2::ZERO);
-    let mut err = 0.0f64;
-    for k in 0..3 {
-        let (i, j) = (k, (k + 1) % 3);
-        // Orient the edge from the smaller vertex index so both triangles share samples.
-        let (lo, hi) = if tri[i] < tri[j] { (i, j) } else { (j, i) };
-        let key = ((tri[lo] as u64) << 32) | tri[hi] as u64;
-        let ee = *mid_cache.entry(key).or_insert_with(|| EdgeErr {
-            e: S.map(|s| surface_point(surface, uv[lo].lerp(uv[hi], s)) - p[lo].lerp(p[hi], s)),
-        });
-        e[k] = ee.e[1];
-        for (q, &s) in S.iter().enumerate() {
-            let l = ee.e[q].length();
-            err = err.max(l);
-            if !con[k] && l > worst_edge.0 {
-                worst_edge = (l, uv[lo].lerp(uv[hi], s));
+    fn too_many(&self, needed: usize) -> TessellateError {
+        TessellateError::TooManyTriangles { limit: self.max_triangles, needed }
+    }
+
+    /// Measures every kept face; returns the bad ones (error, vertices, where to insert) and
+    /// the number of kept faces.
+    fn measure_all(&mut self) -> (Vec<(f64, [u32; 3], DVec2)>, usize) {
+        let faces: Vec<_> = self.t.cdt.inner_faces().filter(|f| self.kept_face[f.fix().index()]).map(|f| f.fix()).collect();
+        let mut bad = Vec::new();
+        for &f in &faces {
+            let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
+            let m = self.measured(tri, con);
+            if let (true, Some(uv)) = (m.bad, m.insert) {
+                bad.push((m.err, tri, uv));
             }
         }
+        (bad, faces.len())
     }
-    let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
-    let ec = (surface_point(surface, cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
-    err = err.max(ec);
-    // Quadratic model through the vertices (zero) and the edge midpoints:
-    // e(l) = 4 (e01 l0 l1 + e12 l1 l2 + e20 l2 l0).
-    let model = |l0: f64, l1: f64, l2: f64| 4.0 * (e[0] * l0 * l1 + e[1] * l1 * l2 + e[2] * l2 * l0);
-    for (a, b, c) in [(0.5, 0.25, 0.25), (0.25, 0.5, 0.25), (0.25, 0.25, 0.5)] {
-        err = err.max(model(a, b, c).length());
-    }
-    let mut longest = (0.0f64, None);
-    let mut too_long = false;
-    for k in 0..3 {
-        let l = p[k].distance(p[(k + 1) % 3]);
-        too_long |= l > max_edge;
-        if !con[k] && l > longest.0 {
-            longest = (l, Some(k));
+
+    /// Refines until every kept triangle passes the cheap measure (edge midpoints, centroid,
+    /// quadratic model), then checks the final triangles at their edge quarter points too and
+    /// refines again where that finds more error.
+    fn run(&mut self) -> Result<(), TessellateError> {
+        let (mut bad, mut kept_count) = self.measure_all();
+        if kept_count > self.max_triangles {
+            return Err(self.too_many(kept_count));
         }
+        // The tolerance, then the full check (and the tolerance again where it finds more error).
+        loop {
+            kept_count = self.rounds(bad, kept_count)?;
+            if self.full {
+                break;
+            }
+            self.full = true;
+            bad = self.measure_all().0;
+        }
+        // The kept triangles and their measured maximum (cached, full measures).
+        let faces: Vec<_> = self.t.cdt.inner_faces().filter(|f| self.kept_face[f.fix().index()]).map(|f| f.fix()).collect();
+        for f in faces {
+            let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
+            let m = self.measured(tri, con);
+            self.max_dev = self.max_dev.max(m.err);
+            self.kept.push(tri);
+        }
+        Ok(())
     }
-    let bad = err > target || too_long;
-    if !bad || !(area2 > 1e-14) {
-        return Measure { err, insert: None, bad };
+
+    /// Greedy refinement rounds: proposals are taken worst first, at most one per vertex
+    /// neighbourhood per round, and inserted into the CDT. Returns the kept-face estimate.
+    fn rounds(&mut self, mut bad: Vec<(f64, [u32; 3], DVec2)>, mut kept_count: usize) -> Result<usize, TessellateError> {
+        let mut locked: Vec<u32> = vec![u32::MAX; self.p3.len()];
+        let mut next_bad = Vec::new();
+        let mut accepted: Vec<DVec2> = Vec::new();
+        let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::default();
+        for round in 0..MAX_ROUNDS as u32 {
+            if bad.is_empty() {
+                break;
+            }
+            bad.sort_by(|a, b| b.0.total_cmp(&a.0));
+            accepted.clear();
+            next_bad.clear();
+            for &(err, tri, uv) in &bad {
+                if !face_exists(&self.t, tri) {
+                    continue;
+                }
+                if tri.iter().any(|&v| locked[v as usize] == round) {
+                    next_bad.push((err, tri, uv));
+                    continue;
+                }
+                for &v in &tri {
+                    locked[v as usize] = round;
+                }
+                accepted.push(uv);
+            }
+            let needed = kept_count.saturating_add(2 * accepted.len());
+            if needed > self.max_triangles {
+                return Err(self.too_many(needed));
+            }
+            seen_round.clear();
+            for &uv in &accepted {
+                if self.insert_and_measure(uv, &mut seen_round, &mut next_bad) {
+                    kept_count += 2;
+                    locked.resize(self.p3.len(), u32::MAX);
+                }
+            }
+            std::mem::swap(&mut bad, &mut next_bad);
+        }
+        Ok(kept_count)
     }
-    // Where to insert: the worst interior edge sample, or the centroid.
-    let mut at = if worst_edge.0 > ec { worst_edge.1 } else { cuv };
-    if too_long && err <= target {
-        at = match longest {
-            (_, Some(k)) => 0.5 * (uv[k] + uv[(k + 1) % 3]),
-            _ => cuv,
+
+    /// Inserts a point at `uv` (inside a kept face or on an edge between kept faces), labels
+    /// and measures the new faces (each once per `seen`), and appends the bad ones to `bad`.
+    /// Returns whether a vertex was added.
+    fn insert_and_measure(
+        &mut self,
+        uv: DVec2,
+        seen: &mut HashMap<[u32; 3], (), BuildFast>,
+        bad: &mut Vec<(f64, [u32; 3], DVec2)>,
+    ) -> bool {
+        let before = self.t.cdt.num_vertices();
+        let Some(h) = self.t.insert(uv) else { return false };
+        if h.index() < before {
+            return false; // an existing vertex: nothing changed
+        }
+        self.fill_points();
+        self.kept_face.resize(self.t.cdt.num_all_faces(), false);
+        let v = self.t.cdt.vertex(h);
+        let on_constraint = v.out_edges().any(|e| e.is_constraint_edge());
+        let faces: Vec<_> = v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
+        for f in faces {
+            // A point landing exactly on a constraint (a degenerate sliver's centroid) splits
+            // faces on both sides: classify those.
+            let kept = !on_constraint || {
+                let [a, b, c] = self.t.cdt.face(f).vertices().map(|v| v.data().uv);
+                self.region.contains((a + b + c) / 3.0)
+            };
+            self.kept_face[f.index()] = kept;
+            if !kept {
+                continue;
+            }
+            let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
+            if seen.insert(tri, ()).is_some() {
+                continue;
+            }
+            let m = self.measured(tri, con);
+            if let (true, Some(uv)) = (m.bad, m.insert) {
+                bad.push((m.err, tri, uv));
+            }
+        }
+        true
+    }
+
+    /// The cached measure of a triangle (measured on first sight; extended by the quarter
+    /// points once `full` is set).
+    fn measured(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
+        // Rotate so the key is unique per triangle but keeps the CCW order.
+        let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
+        let key = [tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]];
+        let m = match self.tris.get(&key) {
+            Some(m) if m.full || !self.full => return *m,
+            Some(m) => *m,
+            None => self.measure(tri, con),
         };
+        let m = if self.full { self.extend(m, tri, con) } else { m };
+        self.tris.insert(key, m);
+        m
     }
-    Measure { err, insert: Some(at), bad }
+
+    /// Measures one triangle (vertex indices in CCW order, constraint flags of its edges
+    /// `v0v1, v1v2, v2v0`): 3D error at its edge midpoints (cached per edge) and centroid, plus
+    /// the quadratic model the edge midpoints determine at three interior points.
+    fn measure(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
+        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
+        let pl = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).position());
+        let p = tri.map(|v| self.p3[v as usize]);
+        let area2 = (pl[1].x - pl[0].x) * (pl[2].y - pl[0].y) - (pl[1].y - pl[0].y) * (pl[2].x - pl[0].x);
+        let mut e = [DVec3::ZERO; 3];
+        // (error length, uv) of the worst edge midpoint on a non-constraint edge.
+        let mut worst_edge = (0.0f64, DVec2::ZERO);
+        let mut err = 0.0f64;
+        for k in 0..3 {
+            let j = (k + 1) % 3;
+            let surface = self.surface;
+            e[k] = *self
+                .mid
+                .entry(edge_key(tri[k], tri[j]))
+                .or_insert_with(|| surface_point(surface, uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
+            let l = e[k].length();
+            err = err.max(l);
+            if !con[k] && l > worst_edge.0 {
+                worst_edge = (l, uv[k].lerp(uv[j], 0.5));
+            }
+        }
+        let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
+        let ec = (surface_point(self.surface, cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
+        err = err.max(ec);
+        // Quadratic model through the vertices (zero) and the edge midpoints:
+        // e(l) = 4 (e01 l0 l1 + e12 l1 l2 + e20 l2 l0).
+        let model = |l0: f64, l1: f64, l2: f64| 4.0 * (e[0] * l0 * l1 + e[1] * l1 * l2 + e[2] * l2 * l0);
+        for (a, b, c) in [(0.5, 0.25, 0.25), (0.25, 0.5, 0.25), (0.25, 0.25, 0.5)] {
+            err = err.max(model(a, b, c).length());
+        }
+        let mut longest = (0.0f64, None);
+        let mut too_long = false;
+        for k in 0..3 {
+            let l = p[k].distance(p[(k + 1) % 3]);
+            too_long |= l > self.max_edge;
+            if !con[k] && l > longest.0 {
+                longest = (l, Some(k));
+            }
+        }
+        let bad = err > self.target || too_long;
+        if !bad || !(area2 > 1e-14) {
+            return Measure { err, insert: None, bad, full: false };
+        }
+        // Where to insert: the worst interior edge midpoint, or the centroid.
+        let mut at = if worst_edge.0 > ec { worst_edge.1 } else { cuv };
+        if too_long && err <= self.target {
+            at = match longest {
+                (_, Some(k)) => 0.5 * (uv[k] + uv[(k + 1) % 3]),
+                _ => cuv,
+            };
+        }
+        Measure { err, insert: Some(at), bad, full: false }
+    }
+
+    /// Adds the error at the quarter points of the triangle's edges (cached per edge) to `m`.
+    fn extend(&mut self, mut m: Measure, tri: [u32; 3], con: [bool; 3]) -> Measure {
+        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
+        let p = tri.map(|v| self.p3[v as usize]);
+        let mut worst = (0.0f64, None);
+        for k in 0..3 {
+            let j = (k + 1) % 3;
+            // Orient from the smaller index so both triangles share the samples.
+            let (a, b) = if tri[k] < tri[j] { (k, j) } else { (j, k) };
+            let surface = self.surface;
+            let q = *self.quarter.entry(edge_key(tri[k], tri[j])).or_insert_with(|| {
+                [0.25, 0.75].map(|s| (surface_point(surface, uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
+            });
+            for (i, s) in [0.25, 0.75].into_iter().enumerate() {
+                if q[i] > worst.0 {
+                    worst = (q[i], (!con[k]).then(|| uv[a].lerp(uv[b], s)));
+                }
+            }
+        }
+        m.full = true;
+        if worst.0 > m.err {
+            m.err = worst.0;
+            if m.err > self.target {
+                m.bad = true;
+                if worst.1.is_some() {
+                    m.insert = worst.1;
+                } else if m.insert.is_none() {
+                    let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
+                    m.insert = Some(cuv);
+                }
+            }
+        }
+        m
+    }
 }

@@ -104,7 +104,10 @@ fn needs_split(
         }
         let chord_uv = a.uv.lerp(b.uv, s);
         let chord_p = a.p3.lerp(b.p3, s);
-        if surface_point(surface, chord_uv).distance(chord_p) > c.tol3d {
+        // On a straight piece (a range side) the chord's uv is the curve's: `p` already is its
+        // surface point.
+        let on_chord = if chord_uv == uv { p } else { surface_point(surface, chord_uv) };
+        if on_chord.distance(chord_p) > c.tol3d {
             return true;
         }
     }
@@ -211,6 +214,21 @@ pub(crate) fn flatten_segment(
         breaks.extend(ts);
     }
     breaks.push(1.0);
+    // A side collapsed to one 3D point (a pole) gets no points between its ends: each one would
+    // only add a triangle with no 3D area.
+    let p0 = surface_point(surface, a);
+    let size = surface.control_bounds();
+    let eps = 1e-12 * size.0.distance(size.1).max(f64::MIN_POSITIVE);
+    let collapsed = [0.25, 0.5, 0.75]
+        .into_iter()
+        .chain(breaks.iter().copied())
+        .all(|t| surface_point(surface, eval(t)).distance(p0) <= eps);
+    if collapsed {
+        return vec![
+            FlatPoint { uv: a, p3: p0, t: 0.0 },
+            FlatPoint { uv: b, p3: surface_point(surface, b), t: 1.0 },
+        ];
+    }
     let mut out = Vec::new();
     flatten_param(surface, &eval, &breaks, c, budget, &mut out);
     out

@@ -34,7 +34,7 @@ use std::sync::OnceLock;
 use glam::{DVec2, DVec3};
 
 pub(crate) use flatten::{
-    flatten_segment, surface_point, FlattenCriteria, FlatPoint,
+    dist_to_segment2, flatten_segment, surface_point, FlattenCriteria, FlatPoint,
 };
 
 use crate::error::{ValidationError, ValidationErrorKind, Warning, WarningKind};
@@ -74,6 +74,8 @@ pub struct FlatLoop {
     pub index: usize,
     pub(crate) min: DVec2,
     pub(crate) max: DVec2,
+    /// Segment index for point tests.
+    pub(crate) bands: region::Bands,
 }
 
 impl FlatLoop {
@@ -176,7 +178,9 @@ impl TrimRegion {
                 min = min.min(p);
                 max = max.max(p);
             }
+            let bands = region::Bands::new(&points, min, max);
             loops.push(FlatLoop {
+                bands,
                 points,
                 params: kept_params,
                 positions,

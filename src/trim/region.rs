@@ -20,10 +20,16 @@ pub(crate) fn side_of(points: &[DVec2], p: DVec2) -> Side {
     if n < 2 {
         return if n == 1 && points[0] == p { Side::On } else { Side::Outside };
     }
+    side_of_segments(points, (0..n as u32).map(|i| i as usize), p)
+}
+
+/// [`side_of`] over a subset of the segments `points[i] -> points[i + 1]` (cyclically): the
+/// result is right when the subset holds every segment whose closed y-range contains `p.y`.
+fn side_of_segments(points: &[DVec2], segments: impl Iterator<Item = usize>, p: DVec2) -> Side {
+    let n = points.len();
     let mut inside = false;
-    let mut j = n - 1;
-    for i in 0..n {
-        let (a, b) = (points[j], points[i]);
+    for i in segments {
+        let (a, b) = (points[i], points[if i + 1 == n { 0 } else { i + 1 }]);
         // On the segment?
         if p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
             && (b - a).perp_dot(p - a) == 0.0
@@ -36,12 +42,76 @@ pub(crate) fn side_of(points: &[DVec2], p: DVec2) -> Side {
                 inside = !inside;
             }
         }
-        j = i;
     }
     if inside {
         Side::Inside
     } else {
         Side::Outside
+    }
+}
+
+/// Horizontal bands over a loop's bounding box, each listing the segments whose y-range meets
+/// it, so a point test looks at the few segments of its band instead of all of them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Bands {
+    y0: f64,
+    /// Bands per unit of y.
+    scale: f64,
+    /// `start[k]..start[k + 1]` indexes `segments` for band `k`.
+    start: Vec<u32>,
+    segments: Vec<u32>,
+}
+
+impl Bands {
+    /// Loops with fewer points are tested segment by segment.
+    const MIN_POINTS: usize = 16;
+
+    pub(crate) fn new(points: &[DVec2], min: DVec2, max: DVec2) -> Bands {
+        let n = points.len();
+        let h = max.y - min.y;
+        if n < Self::MIN_POINTS || !(h > 0.0) || !h.is_finite() {
+            return Bands::default();
+        }
+        let count = (n / 2).clamp(1, 4096);
+        let scale = count as f64 / h;
+        let band = |y: f64| (((y - min.y) * scale) as usize).min(count - 1);
+        let span = |i: usize| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            (band(a.y.min(b.y)), band(a.y.max(b.y)))
+        };
+        let mut start = vec![0u32; count + 1];
+        for i in 0..n {
+            let (lo, hi) = span(i);
+            for k in lo..=hi {
+                start[k + 1] += 1;
+            }
+        }
+        for k in 0..count {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut segments = vec![0u32; start[count] as usize];
+        for i in 0..n {
+            let (lo, hi) = span(i);
+            for k in lo..=hi {
+                segments[fill[k] as usize] = i as u32;
+                fill[k] += 1;
+            }
+        }
+        Bands { y0: min.y, scale, start, segments }
+    }
+
+    /// The segments to test for a point at height `y` (inside the loop's y-range), or `None`
+    /// when the loop has no bands.
+    fn at(&self, y: f64) -> Option<&[u32]> {
+        if self.start.is_empty() {
+            return None;
+        }
+        let count = self.start.len() - 1;
+        // The band map is monotone in y (a subtraction and a positive scaling, rounded), so a
+        // segment with `ya <= y <= yb` is listed in the band of `y`: exact, even on borders.
+        let k = (((y - self.y0) * self.scale) as usize).min(count - 1);
+        Some(&self.segments[self.start[k] as usize..self.start[k + 1] as usize])
     }
 }
 
@@ -53,7 +123,10 @@ impl FlatLoop {
         if p.x < self.min.x || p.x > self.max.x || p.y < self.min.y || p.y > self.max.y {
             return false;
         }
-        side_of(&self.points, p) != Side::Outside
+        match self.bands.at(p.y) {
+            Some(segs) => side_of_segments(&self.points, segs.iter().map(|&i| i as usize), p) != Side::Outside,
+            None => side_of(&self.points, p) != Side::Outside,
+        }
     }
 
     /// Whether this loop contains `other` in the sense of D6's depth: no point of `other` lies

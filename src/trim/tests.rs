@@ -134,3 +134,58 @@ fn self_crossing_loop_is_a_validation_error() {
     assert!(report.errors.iter().any(|e| e.attribute == "trimcurves"
         && matches!(e.kind, crate::ValidationErrorKind::SelfIntersection { lp: 0, at } if (at.0 - 0.5).abs() < 1e-9 && (at.1 - 0.5).abs() < 1e-9)));
 }
+
+#[test]
+fn banded_point_test_matches_the_plain_one() {
+    // A star polygon with many points (so it gets bands), probed at random points, at its
+    // vertices, on its edges and on band borders: the banded test must agree exactly.
+    let n = 97;
+    let pts: Vec<DVec2> = (0..n)
+        .map(|k| {
+            let a = k as f64 / n as f64 * std::f64::consts::TAU;
+            let r = if k % 2 == 0 { 0.4 } else { 0.15 };
+            DVec2::new(0.5 + r * a.cos(), 0.5 + r * a.sin())
+        })
+        .collect();
+    let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    for &p in &pts {
+        min = min.min(p);
+        max = max.max(p);
+    }
+    let bands = region::Bands::new(&pts, min, max);
+    assert_ne!(bands, region::Bands::default());
+    let lp = FlatLoop {
+        points: pts.clone(),
+        params: Vec::new(),
+        positions: Vec::new(),
+        sense: Sense::KeepOutside,
+        depth: 0,
+        index: 0,
+        min,
+        max,
+        bands,
+    };
+    let mut probes: Vec<DVec2> = pts.clone();
+    probes.extend(pts.windows(2).map(|w| w[0].lerp(w[1], 0.5)));
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..4000 {
+        probes.push(DVec2::new(rnd(), rnd()));
+    }
+    let count = n / 2;
+    for k in 0..=count {
+        let y = min.y + (max.y - min.y) * k as f64 / count as f64;
+        probes.push(DVec2::new(0.5, y));
+        probes.push(DVec2::new(rnd(), y));
+    }
+    for p in probes {
+        let plain = p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y
+            && region::side_of(&pts, p) != region::Side::Outside;
+        assert_eq!(lp.contains(p), plain, "at {p:?}");
+    }
+}

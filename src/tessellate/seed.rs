@@ -1,0 +1,189 @@
+//! Interior seed points: a first guess of the final vertex density, loaded into the CDT with
+//! the constraints so that refinement only has to fix what the guess missed.
+//!
+//! The active range is cut into cells at the knots (the surface is polynomial, or rational,
+//! inside each). In each cell the second derivatives at its corners and centre bound the error
+//! of linear interpolation: an edge `d` (in uv) of a triangle deviates from the surface by about
+//! `|d^T H d| / 8` at its midpoint, with `H = (Suu, Suv, Svv)`. The cell gets an offset grid
+//! (staggered rows of points at `(k + 1/2) / n` and `k / n` of the cell, never on its sides) whose spacing `(hu, hv)` keeps
+//! `|Suu| hu^2`, `|Svv| hv^2` and the diagonal `|Suu hu^2 + 2 Suv hu hv + Svv hv^2|` below
+//! `8 * FILL * target` (and the 3D edge below `max_edge`). Seeds in removed regions, and seeds
+//! closer to a constraint than `CLEARANCE` of their spacing, are dropped: constraints carry
+//! their own points, and a seed next to one only makes slivers.
+
+use glam::DVec2;
+
+use super::cdt::Scaling;
+use crate::model::{Interval, Surface};
+use crate::trim::TrimRegion;
+
+/// Seeds aim at this multiple of the refinement target: a sparser first guess, which
+/// refinement completes, gives fewer triangles than a grid at the target (measured on the
+/// benchmark workloads: 4 gave the fewest triangles and the least work).
+const FILL: f64 = 4.0;
+/// A seed is dropped when a constraint is closer than this fraction of its spacing.
+const CLEARANCE: f64 = 0.5;
+/// At most this many cells per direction (knot spans are merged beyond it).
+const MAX_CELLS: usize = 64;
+
+/// What [`seeds`] needs to know about the constraints.
+pub(super) struct Seeding<'a> {
+    pub surface: &'a Surface,
+    pub region: &'a TrimRegion,
+    pub scaling: Scaling,
+    /// Refinement target (model units).
+    pub target: f64,
+    /// Longest allowed 3D edge (infinite when not limited).
+    pub max_edge: f64,
+}
+
+/// The breaks of `r` at the distinct knots strictly inside it, at most `MAX_CELLS` cells.
+fn breaks(knots: &[f64], r: Interval) -> Vec<f64> {
+    let mut b = vec![r.min];
+    for &k in knots {
+        if k > r.min && k < r.max && k > *b.last().unwrap_or(&r.min) {
+            b.push(k);
+        }
+    }
+    b.push(r.max);
+    if b.len() > MAX_CELLS + 1 {
+        let step = (b.len() - 1).div_ceil(MAX_CELLS);
+        let last = r.max;
+        b = b.into_iter().step_by(step).collect();
+        if b.last() != Some(&last) {
+            b.push(last);
+        }
+    }
+    b
+}
+
+/// The seed points (uv), or `Err(count)` when there would be more than `limit` of them.
+pub(super) fn seeds(
+    s: &Seeding<'_>,
+    constraints: impl Iterator<Item = (DVec2, DVec2)>,
+    limit: usize,
+) -> Result<Vec<DVec2>, usize> {
+    let surface = s.surface;
+    let ub = breaks(surface.u_knots().knots(), surface.u_range());
+    let vb = breaks(surface.v_knots().knots(), surface.v_range());
+    let (nu, nv) = (ub.len() - 1, vb.len() - 1);
+    // Second (and first, for max_edge) derivative bounds at the cell corners and centres.
+    let corner = |i: usize, j: usize| surface.derivatives_unchecked(ub[i], vb[j], 2);
+    let corners: Vec<_> = (0..=nv).flat_map(|j| (0..=nu).map(move |i| (i, j))).map(|(i, j)| corner(i, j)).collect();
+    let mut cells: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(nu * nv); // (count u, count v, hu, hv)
+    let mut total = 0usize;
+    let budget = 8.0 * FILL * s.target;
+    for j in 0..nv {
+        for i in 0..nu {
+            let (lu, lv) = (ub[i + 1] - ub[i], vb[j + 1] - vb[j]);
+            let centre = surface.derivatives_unchecked(0.5 * (ub[i] + ub[i + 1]), 0.5 * (vb[j] + vb[j + 1]), 2);
+            let samples = [
+                &corners[j * (nu + 1) + i],
+                &corners[j * (nu + 1) + i + 1],
+                &corners[(j + 1) * (nu + 1) + i],
+                &corners[(j + 1) * (nu + 1) + i + 1],
+                &centre,
+            ];
+            let (mut a, mut b, mut c, mut du, mut dv) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for d in samples {
+                a = a.max(d.duu.length());
+                b = b.max(d.dvv.length());
+                c = c.max(d.duv.length());
+                du = du.max(d.du.length());
+                dv = dv.max(d.dv.length());
+            }
+            let mut hu = if a > 0.0 { (budget / a).sqrt() } else { f64::INFINITY };
+            let mut hv = if b > 0.0 { (budget / b).sqrt() } else { f64::INFINITY };
+            hu = hu.min(lu).min(s.max_edge / du.max(f64::MIN_POSITIVE));
+            hv = hv.min(lv).min(s.max_edge / dv.max(f64::MIN_POSITIVE));
+            // The diagonal of a grid cell sees the mixed term too.
+            let diag = (a * hu * hu + 2.0 * c * hu * hv + b * hv * hv) / budget;
+            if diag > 1.0 {
+                hu /= diag.sqrt();
+                hv /= diag.sqrt();
+            }
+            let count = |l: f64, h: f64| {
+                let n = (l / h).ceil();
+                if n.is_finite() && n >= 1.0 { n.min(1e9) as usize } else { 1 }
+            };
+            let (cu, cv) = (count(lu, hu), count(lv, hv));
+            if cu == 1 && cv == 1 {
+                cells.push((0, 0, lu, lv)); // the cell needs no interior point
+                continue;
+            }
+            total = total.saturating_add(cu.saturating_mul(cv));
+            if total > limit {
+                return Err(total);
+            }
+            cells.push((cu, cv, lu / cu as f64, lv / cv as f64));
+        }
+    }
+    if total == 0 {
+        return Ok(Vec::new());
+    }
+
+    // Constraint segments in the scaled plane, bucketed in a grid of cells at least as large as
+    // the clearance radius of any seed, so a seed checks only the 3x3 buckets around it.
+    let sc = s.scaling.scale;
+    let radius = cells
+        .iter()
+        .filter(|c| c.0 > 0)
+        .map(|c| CLEARANCE * (c.2 * sc.x).min(c.3 * sc.y))
+        .fold(0.0f64, f64::max);
+    let (ur, vr) = (surface.u_range(), surface.v_range());
+    let ext = DVec2::new(ur.length() * sc.x, vr.length() * sc.y);
+    let gn = |e: f64| ((e / radius.max(1e-300)).floor() as usize).clamp(1, 256);
+    let (gx, gy) = (gn(ext.x), gn(ext.y));
+    let cell_of = |p: DVec2| {
+        let q = (p - s.scaling.origin) * sc;
+        let x = ((q.x / ext.x * gx as f64).max(0.0) as usize).min(gx - 1);
+        let y = ((q.y / ext.y * gy as f64).max(0.0) as usize).min(gy - 1);
+        (x, y)
+    };
+    let mut buckets: Vec<Vec<(DVec2, DVec2)>> = vec![Vec::new(); gx * gy];
+    for (a, b) in constraints {
+        let (pa, pb) = ((a - s.scaling.origin) * sc, (b - s.scaling.origin) * sc);
+        let (ca, cb) = (cell_of(a), cell_of(b));
+        for y in ca.1.min(cb.1)..=ca.1.max(cb.1) {
+            for x in ca.0.min(cb.0)..=ca.0.max(cb.0) {
+                buckets[y * gx + x].push((pa, pb));
+            }
+        }
+    }
+    let near = |p: DVec2, r: f64| {
+        let (cx, cy) = cell_of(p);
+        let q = (p - s.scaling.origin) * sc;
+        for y in cy.saturating_sub(1)..=(cy + 1).min(gy - 1) {
+            for x in cx.saturating_sub(1)..=(cx + 1).min(gx - 1) {
+                for &(a, b) in &buckets[y * gx + x] {
+                    if crate::trim::dist_to_segment2(q, a, b) < r {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    };
+
+    let mut out = Vec::with_capacity(total);
+    let mut k = 0;
+    for j in 0..nv {
+        for i in 0..nu {
+            let (cu, cv, hu, hv) = cells[k];
+            k += 1;
+            let r = CLEARANCE * (hu * sc.x).min(hv * sc.y);
+            for b in 0..cv {
+                // Staggered rows: near-equilateral triangles in the metric, and no four seeds on
+                // one circle (cocircular points send the exact predicates down their slow path).
+                let (shift, count) = if b % 2 == 1 && cu > 1 { (1.0, cu - 1) } else { (0.5, cu) };
+                for a in 0..count {
+                    let p = DVec2::new(ub[i] + (a as f64 + shift) * hu, vb[j] + (b as f64 + 0.5) * hv);
+                    if !near(p, r) && s.region.contains(p) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+    }
+    Ok(out)
+}
