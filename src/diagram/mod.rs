@@ -61,10 +61,12 @@ use tiny_skia::Pixmap;
 use crate::model::{Patch, RawPatch};
 
 mod compose;
+mod encode;
 mod fill;
 mod invalid;
 mod raster;
 mod region;
+mod scan;
 pub mod scene;
 mod text;
 
@@ -468,7 +470,7 @@ pub fn render_diagram(patch: &Patch, options: &DiagramOptions) -> Result<Pixmap,
     render_scene(&scene)
 }
 
-/// Draws a scene (from [`build_scene`], possibly edited) with the tiny-skia backend.
+/// Draws a scene (from [`build_scene`], possibly edited) into a tiny-skia pixmap.
 ///
 /// # Errors
 /// [`DiagramError::BadSize`] if the scene's viewport size is 0 or above [`MAX_SIZE`].
@@ -515,5 +517,5 @@ pub fn build_raw_scene(raw: &RawPatch, options: &DiagramOptions) -> Result<Scene
 /// # Errors
 /// [`DiagramError::Encode`] if the encoder fails.
 pub fn encode(pixmap: &Pixmap) -> Result<Vec<u8>, DiagramError> {
-    pixmap.encode_png().map_err(|e| DiagramError::Encode { detail: e.to_string() })
+    Ok(encode::png(pixmap))
 }

@@ -2,10 +2,9 @@
 //! [`Viewport::to_pixel`]; everything here is in pixels (f64 converted to f32 at the last step).
 
 use glam::DVec2;
-use tiny_skia::{
-    Color, FillRule, LineCap, LineJoin, Mask, Paint, Path, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform,
-};
+use tiny_skia::{Color, LineCap, LineJoin, Path, PathBuilder, Pixmap, Rect, Stroke, StrokeDash};
 
+use super::scan::{fill_path, PixelRect};
 use super::scene::{Anchor, LineStyle, MarkerKind, Rgba, Scene, Shape, Swatch, Viewport};
 use super::{region, text, DiagramError, MAX_SIZE};
 
@@ -19,21 +18,31 @@ fn pt(p: DVec2) -> (f32, f32) {
     (p.x.clamp(-COORD_LIMIT, COORD_LIMIT) as f32, p.y.clamp(-COORD_LIMIT, COORD_LIMIT) as f32)
 }
 
-fn paint(c: Rgba) -> Paint<'static> {
-    let mut p = Paint::default();
-    p.set_color_rgba8(c.r, c.g, c.b, c.a);
-    p.anti_alias = true;
-    p
-}
-
-fn stroke(l: &LineStyle) -> Stroke {
-    Stroke {
-        width: l.width.max(0.0),
+/// The outline of `path` stroked with `l`, and the colour to fill it with. Lines up to one pixel
+/// wide are drawn one pixel wide with their alpha scaled by the width (a "modulated hairline",
+/// as tiny-skia and Skia do), so thin lines stay visible and even.
+fn stroke_outline(path: &Path, l: &LineStyle) -> Option<(Path, Rgba)> {
+    let width = l.width.max(0.0);
+    let (width, color) = if width < 1.0 {
+        (1.0, l.color.with_alpha((f32::from(l.color.a) * width).round() as u8))
+    } else {
+        (width, l.color)
+    };
+    let st = Stroke {
+        width,
         line_cap: if l.dash.is_some() { LineCap::Butt } else { LineCap::Round },
         line_join: LineJoin::Round,
-        dash: l.dash.and_then(|[a, b]| StrokeDash::new(vec![a.max(0.1), b.max(0.1)], 0.0)),
         ..Stroke::default()
-    }
+    };
+    let dashed;
+    let path = match l.dash.and_then(|[a, b]| StrokeDash::new(vec![a.max(0.1), b.max(0.1)], 0.0)) {
+        Some(d) => {
+            dashed = path.dash(&d, 1.0)?;
+            &dashed
+        }
+        None => path,
+    };
+    Some((path.stroke(&st, 1.0)?, color))
 }
 
 /// Snaps an axis-aligned line coordinate so a line of `width` pixels lands on whole pixels.
@@ -47,20 +56,20 @@ fn snap(c: f64, width: f32) -> f64 {
 
 struct Canvas<'a> {
     pixmap: &'a mut Pixmap,
-    clip: Option<Mask>,
+    clip: Option<PixelRect>,
 }
 
 impl Canvas<'_> {
     fn fill(&mut self, path: &Path, c: Rgba, clip: bool) {
-        let mask = if clip { self.clip.as_ref() } else { None };
-        self.pixmap.fill_path(path, &paint(c), FillRule::Winding, Transform::identity(), mask);
+        fill_path(self.pixmap, path, c, if clip { self.clip } else { None });
     }
     fn stroke(&mut self, path: &Path, l: &LineStyle, clip: bool) {
         if l.width <= 0.0 || l.color.a == 0 {
             return;
         }
-        let mask = if clip { self.clip.as_ref() } else { None };
-        self.pixmap.stroke_path(path, &paint(l.color), &stroke(l), Transform::identity(), mask);
+        if let Some((outline, color)) = stroke_outline(path, l) {
+            self.fill(&outline, color, clip);
+        }
     }
 }
 
@@ -257,16 +266,13 @@ pub(crate) fn render(scene: &Scene) -> Result<Pixmap, DiagramError> {
     let bg = scene.background;
     pixmap.fill(Color::from_rgba8(bg.r, bg.g, bg.b, bg.a));
     let [l, t, r, b] = vp.drawing_rect();
-    let clip = Rect::from_ltrb(
-        (l - CLIP_SLACK).max(0.0) as f32,
-        (t - CLIP_SLACK).max(0.0) as f32,
-        (r + CLIP_SLACK).min(f64::from(vp.width)) as f32,
-        (b + CLIP_SLACK).min(f64::from(vp.height)) as f32,
-    )
-    .and_then(|rect| {
-        let mut m = Mask::new(vp.width, vp.height)?;
-        m.fill_path(&PathBuilder::from_rect(rect), FillRule::Winding, false, Transform::identity());
-        Some(m)
+    // Whole pixels whose centres are inside the slackened drawing rectangle.
+    let px = |v: f64, max: u32| (v.round().max(0.0) as usize).min(max as usize);
+    let clip = Some(PixelRect {
+        x0: px(l - CLIP_SLACK, vp.width),
+        y0: px(t - CLIP_SLACK, vp.height),
+        x1: px(r + CLIP_SLACK, vp.width),
+        y1: px(b + CLIP_SLACK, vp.height),
     });
     let mut cv = Canvas { pixmap: &mut pixmap, clip };
     for item in &scene.items {
