@@ -1,11 +1,13 @@
 // Type declarations of the npm package `nurbs-patch` (hand-written; they describe the
 // wasm-bindgen exports re-exported by node.js and browser.js).
 //
-// Which calls throw: `NurbsPatch.fromJSON`, `evaluate`, `evaluateGrid`, `tessellate`,
-// `trimDiagramPng` and `toJSON` throw a `NurbsPatchError` (a plain `Error` with `.errors` and
-// `.warnings`) on bad input; `validate` and the getters never throw. Nothing throws a
-// `WebAssembly.RuntimeError`: after any error the module stays usable. Calling a method of a
-// patch after `free()` throws an `Error`.
+// Which calls throw: `NurbsPatch.fromJSON`, `evaluate`, `evaluateGrid`, `tessellate` and
+// `trimDiagramPng` throw a `NurbsPatchError` (a plain `Error` with `.errors` and `.warnings`) on
+// bad input or options; `validate`, `toJSON` and the getters never throw. Nothing throws a
+// `WebAssembly.RuntimeError`: after any error the module stays usable. Any method of a patch
+// after `free()` (including `free()` again) throws a plain `Error`.
+// scripts/test-node.sh type-checks pkg/test/types/usage.ts against this file (tsc, strict) and
+// runs it against the module.
 
 /** A flat array of numbers: a plain array or any non-BigInt typed array. */
 export type NumberArray =
@@ -205,10 +207,21 @@ export class NurbsPatch {
   trimDiagramPng(options?: DiagramOptions): Uint8Array;
   /** The attribute form as a plain object; `JSON.stringify(patch)` gives the JSON text. */
   toJSON(): PatchAttributes;
-  /** Releases the WebAssembly memory of the patch; later calls throw. */
+  /** Releases the WebAssembly memory of the patch; later calls (`free()` again too) throw an `Error`. */
   free(): void;
+  /** The same as `free()`, for `using patch = NurbsPatch.fromJSON(...)` (where the runtime
+   * has `Symbol.dispose`). */
   [Symbol.dispose](): void;
 }
 
 /** Validates a JSON string or a plain object; never throws. */
 export function validate(input: unknown): ValidationReport;
+
+declare global {
+  // `Symbol.dispose` for projects whose `lib` lacks ESNext.Disposable (the same declaration
+  // TypeScript's lib has; @types/node makes it too). At run time it exists in Node >= 20 and in
+  // current browsers; where it does not, `NurbsPatch` has no `[Symbol.dispose]` method (use `free()`).
+  interface SymbolConstructor {
+    readonly dispose: unique symbol;
+  }
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The npm package as a user gets it: `make pkg`, `npm pack`, install the tarball into a fresh
 # temporary project, run pkg/test/*.test.js there with `node --test` (they import "nurbs-patch"
-# by name in plain Node ESM); then the browser entry in headless Chromium (tests/pkg-browser).
+# by name in plain Node ESM); type-checks index.d.ts with tsc (pkg/test/types, tsc from
+# scripts/tools); then the browser entry in headless Chromium (tests/pkg-browser).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -22,6 +23,14 @@ cat > "$WORK/consumer/package.json" <<'JSON'
 JSON
 (cd "$WORK/consumer" && npm install --no-audit --no-fund --loglevel=error "$TARBALL")
 (cd "$WORK/consumer" && node --test test/*.test.js)
+
+# The TypeScript declarations, as a TS user's project sees them through the installed package:
+# pkg/test/types/usage.ts type-checked with `strict` (NodeNext resolution, then a bundler config
+# with an older lib), then the emitted JavaScript run against the real module.
+TSC="$ROOT/scripts/tools/node_modules/.bin/tsc"
+(cd "$WORK/consumer/test/types" && "$TSC" -p tsconfig.json && "$TSC" -p tsconfig.bundler.json \
+  && node out/usage.js && node out/dispose.js)
+echo "index.d.ts: type-checks (tsc $("$TSC" --version | cut -d' ' -f2), strict, NodeNext and Bundler) and agrees with the module at run time"
 
 if [ -f tests/pkg-browser/run.mjs ]; then
   bash tests/pkg-browser/run.sh
