@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make pkg`: builds the npm package `nurbs-patch` into pkg/dist/ (gitignored):
-#   cargo (wasm32, feature `wasm`, profile wasm-release) -> wasm-bindgen --target web -> wasm-opt.
+#   cargo (wasm32, feature `wasm`, profile wasm-release) -> wasm-bindgen --target web -> wasm-opt -O2.
 # Installs what it needs, idempotently: the wasm32 target and the pinned wasm-bindgen CLI
 # (scripts/setup.sh), and npm `binaryen` for wasm-opt (scripts/tools, from its lock file;
 # Debian's binaryen 108 produces broken output for wasm-bindgen modules).
@@ -35,7 +35,8 @@ mkdir -p "$OUT"
 wasm-bindgen --target web --no-typescript --out-dir "$OUT" --out-name nurbs_patch "$WASM"
 # wasm-bindgen 0.2.130 emits bulk-memory, sign-ext, mutable-globals, nontrapping-fptoint,
 # multivalue and reference-types as rustc's wasm32 target does by default.
-"$TOOLS/node_modules/.bin/wasm-opt" -Oz --enable-bulk-memory --enable-sign-ext \
+# -O2 rather than -Oz: the same size here (within 0.1%), and it keeps the speed of opt-level 2.
+"$TOOLS/node_modules/.bin/wasm-opt" -O2 --enable-bulk-memory --enable-sign-ext \
   --enable-mutable-globals --enable-nontrapping-float-to-int --enable-multivalue \
   --enable-reference-types $OPT_FEATURES \
   "$OUT/nurbs_patch_bg.wasm" -o "$OUT/nurbs_patch_bg.opt.wasm"
