@@ -82,6 +82,33 @@ test('evaluateGrid: typed arrays of consistent size, u fastest, equal to evaluat
   assert.equal(empty.points.length, 0);
 });
 
+test('evaluateGrid of a grid larger than one block of rows: every row in place', () => {
+  // The binding fills the result a block of rows at a time (2^18 values): 700 x 400 points are
+  // three blocks with a partial last one. Every point must be the plane's closed form.
+  const p = NurbsPatch.fromJSON(planarBicubic());
+  const us = Float64Array.from({ length: 700 }, (_, i) => i / 699);
+  const vs = Float64Array.from({ length: 400 }, (_, j) => (j / 399) ** 2);
+  for (const normals of [true, false]) {
+    const g = p.evaluateGrid(us, vs, { normals });
+    assert.equal(g.points.length, 3 * 700 * 400);
+    let worst = 0;
+    for (let j = 0; j < vs.length; j++) {
+      for (let i = 0; i < us.length; i++) {
+        const k = 3 * (j * us.length + i);
+        const [u, v] = [us[i], vs[j]];
+        worst = Math.max(worst, Math.abs(g.points[k] - u), Math.abs(g.points[k + 1] - v),
+          Math.abs(g.points[k + 2] - (A * u + B * v + C)));
+      }
+    }
+    assert.ok(worst < 1e-12, `largest error ${worst}`);
+    if (normals) {
+      const nlen = Math.hypot(A, B, 1);
+      const last = g.normals.length - 3;
+      assertVec([...g.normals.subarray(last)], [-A / nlen, -B / nlen, 1 / nlen], 1e-12, 'last normal');
+    }
+  }
+});
+
 test('typed-array inputs give the same patch as plain arrays', () => {
   const plain = planarBicubic();
   const typed = {
