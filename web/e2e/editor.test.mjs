@@ -71,11 +71,53 @@ async function settle() {
   await page.waitForFunction((f0) => window.__nurbsEditor.frame >= f0 + 2, f, { timeout: 10000 }).catch(() => {});
   await page.waitForTimeout(150);
 }
+// Waits until the app has drawn `n` more frames (nudging it with harmless pointer moves: an idle
+// egui app does not repaint, and its published state is that of its last frame).
+async function frames(n = 2) {
+  const f = (await state()).frame;
+  for (let i = 0; i < 50; i++) {
+    await page.mouse.move(2 + (i % 2), 890);
+    if ((await state()).frame >= f + n) return true;
+    await page.waitForTimeout(20);
+  }
+  return false;
+}
+// The rect of a widget once it has been the same in 3 consecutive frames (a popup menu is laid
+// out invisibly in its first frame and may move before it settles).
+async function stableRect(name, timeout = 10000) {
+  const t0 = Date.now();
+  let last = null, same = 0;
+  while (Date.now() - t0 < timeout) {
+    await frames(1);
+    const r = (await state()).rects[name];
+    if (r && last && r.every((x, i) => Math.abs(x - last[i]) < 0.5)) {
+      if (++same >= 2) return r;
+    } else {
+      same = 0;
+    }
+    last = r;
+  }
+  throw new Error(`the widget ${name} did not appear/settle`);
+}
 async function shot(name) {
   const buf = await page.screenshot({ path: path.join(artifacts, name) });
   return PNG.sync.read(buf);
 }
 const center = (r) => [r[0] + r[2] / 2, r[1] + r[3] / 2];
+// Opens a top menu and returns the settled rect of one of its items.
+async function openMenu(menu, item) {
+  for (let attempt = 0; attempt < 3; attempt++) {
+    await page.mouse.click(...center(await stableRect(menu)));
+    try {
+      return await stableRect(item, 4000);
+    } catch {
+      await page.keyboard.press('Escape'); // closed again (or never opened): retry
+    }
+  }
+  throw new Error(`menu ${menu}: no ${item}`);
+}
+const med = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const p95 = (xs) => xs.slice().sort((a, b) => a - b)[Math.min(xs.length - 1, Math.floor(xs.length * 0.95))];
 
 // Region statistics: share of pixels unlike the background, number of distinct shades.
 function regionStats(png, rect, bg) {
@@ -217,36 +259,110 @@ try {
   check(np === 100 && s.senses.length === 3 && s.valid, `built a 10x10 patch with 3 loops (${np} points, ${s.senses.length} loops, valid ${s.valid})`);
   await shot('07-10x10-three-loops.png');
   const hk = s.handles3d.find((h) => h[0] === 44) ?? s.handles3d[40];
-  const samples = [];
+  const p44 = s.points[hk[0]];
   await page.mouse.move(hk[1], hk[2]);
   await page.mouse.down();
-  for (let i = 1; i <= 20; i++) {
+  for (let i = 1; i <= 10; i++) {
     await page.mouse.move(hk[1] + 2 * i, hk[2] - 3 * i);
-    await page.waitForTimeout(40);
-    const t = await state();
-    samples.push([t.remeshMs, t.frameMs]);
+    await page.waitForTimeout(30);
   }
   await page.mouse.up();
   await settle();
   s = await state();
-  const med = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-  const remesh = samples.map((x) => x[0]), frame = samples.map((x) => x[1]);
-  console.log(`     10x10, 3 loops, default tolerance: ${s.triangles} triangles; re-mesh median ${med(remesh).toFixed(2)} ms (max ${Math.max(...remesh).toFixed(2)}), UI frame incl. re-mesh median ${med(frame).toFixed(2)} ms (max ${Math.max(...frame).toFixed(2)}) [SwiftShader, shared machine; figures only, not asserted]`);
+  check(Math.hypot(...[0, 1, 2].map((c) => s.points[hk[0]][c] - p44[c])) > 1e-3 && s.valid, `dragged point ${hk[0]} of the built 10x10 patch`);
   await shot('08-10x10-after-drag.png');
 
-  // ---- the File menu: downloads (save JSON, OBJ, GLB, PNG) and opening a file ----
-  async function openMenu(menu, item) {
-    await settle();
-    const f0 = (await state()).frame;
-    await page.mouse.click(...center((await state()).rects[menu]));
-    // A fresh frame with the menu open (the global of an idle app can be stale).
-    await page.waitForFunction(([n, f]) => window.__nurbsEditor.frame >= f + 2 && window.__nurbsEditor.rects[n], [item, f0], { timeout: 5000 });
-    await page.waitForTimeout(100);
-    return (await state()).rects[item];
+  // ---- the examples menu: pick the bundled 10x10 bicubic with 3 trim loops ----
+  const exName = 'trimmed-10x10-3loops.json';
+  const exText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', exName), 'utf8'));
+  const beforeEx = await shot('10-before-example.png');
+  const rev0 = s.revision;
+  await page.mouse.click(...center(await openMenu('menu_examples', `example_${exName}`)));
+  await waitFor((r) => window.__nurbsEditor.revision > r, 'the example to load', 30000) && await frames(3);
+  s = await state();
+  const exPts = exText.P.length / 3;
+  check(s.valid && s.points.length === exPts && s.senses.length === exText['trimcurves.sense'].length
+    && Math.abs(s.points[11][2] - exText.P[35]) < 1e-12,
+  `Examples menu loaded ${exName} (${s.points.length} points, ${s.senses.length} loops, ${s.triangles} triangles)`);
+  const imgEx = await shot('11-example-10x10-3loops.png');
+  const chEx = changedShare(beforeEx, imgEx, s.rects.diagram);
+  check(chEx > 0.05, `the diagram changed after picking the example (${(100 * chEx).toFixed(1)}% of pixels)`);
+
+  // ---- performance: drag a control point of that example at the default tolerance; the page
+  // samples the app's published timings on every animation frame ----
+  if (s.toleranceRel !== 1e-3) {
+    await page.mouse.click(...center(s.rects.tolerance_default));
+    await frames(2);
   }
+  s = await state();
+  const hp = s.handles3d.find((h) => h[0] === 44) ?? s.handles3d[40];
+  await page.evaluate(() => {
+    window.__samples = [];
+    let last = -1;
+    const tick = (t) => {
+      if (!window.__samples) return;
+      const e = window.__nurbsEditor;
+      if (e && e.frame !== last) {
+        last = e.frame;
+        window.__samples.push({ t, frame: e.frame, remeshCount: e.remeshCount, ...e.timings });
+      }
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  await page.mouse.move(hp[1], hp[2]);
+  await page.mouse.down();
+  for (let i = 1; i <= 60; i++) {
+    await page.mouse.move(hp[1] + (i % 20) * 1.5, hp[2] - (i % 20) * 2.5);
+    await page.waitForTimeout(16);
+  }
+  await page.mouse.up();
+  await frames(3);
+  const samples = await page.evaluate(() => { const s = window.__samples; window.__samples = null; return s; });
+  s = await state();
+  // Frames that re-meshed; a frame's full CPU time is reported by eframe in the next frame.
+  const remeshed = [], cpu = [], intervals = [];
+  for (let i = 1; i < samples.length; i++) {
+    if (samples[i].remeshCount !== samples[i - 1].remeshCount) {
+      remeshed.push(samples[i]);
+      if (i + 1 < samples.length && samples[i + 1].frame === samples[i].frame + 1) cpu.push(samples[i + 1].cpu_frame);
+      intervals.push(samples[i].t - samples[i - 1].t);
+    }
+  }
+  check(remeshed.length >= 10, `the drag re-meshed in ${remeshed.length} frames (${s.triangles} triangles)`);
+  const fig = (name, xs) => `${name} median ${med(xs).toFixed(2)} ms, p95 ${p95(xs).toFixed(2)} ms`;
+  if (remeshed.length) {
+    const col = (k) => remeshed.map((x) => x[k]);
+    console.log(`     ${exName}, default tolerance, ${s.triangles} triangles, ${remeshed.length} re-meshing frames while dragging P44:`);
+    console.log(`       ${fig('validate', col('validate'))}; ${fig('tessellate', col('tessellate'))}; ${fig('isoparms', col('isoparms'))}; ${fig('buffers', col('buffers'))}`);
+    console.log(`       ${fig('re-mesh', col('remesh'))}; ${fig('scene', col('scene'))}; ${fig('panels', col('panels'))}; ${fig('views', col('views'))}; ${fig('publish', col('publish'))}`);
+    console.log(`       ${fig('UI pass', col('ui'))}; ${fig('frame CPU (eframe, incl. paint)', cpu.length ? cpu : [0])}; ${fig('interval since the previous frame', intervals)}`);
+    console.log(`       [headless Chromium, WebGL on SwiftShader, load ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}; figures only, not asserted]`);
+    fs.writeFileSync(path.join(artifacts, 'drag-timings.json'), JSON.stringify({ example: exName, triangles: s.triangles, load: os.loadavg(), samples }, null, 1));
+  }
+  await shot('12-example-after-drag.png');
+
+  // ---- File > Open JSON…: the real <input type=file> the app creates, through the file chooser ----
+  const openName = 'islands.json';
+  const openText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', openName), 'utf8'));
+  const beforeOpen = await shot('13-before-open.png');
+  const openRect = await openMenu('menu_file', 'file_open');
+  const [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 30000 }), page.mouse.click(...center(openRect))]);
+  check(!chooser.isMultiple(), 'the file picker asks for one file');
+  await chooser.setFiles(path.join(repo, 'examples', 'patches', openName));
+  await waitFor((n) => window.__nurbsEditor.status === `opened ${n}`, 'the opened file to load (the app repaints by itself when the file has been read)', 30000) && await frames(3);
+  s = await state();
+  const openPts = (openText.P ?? openText.Pw).length / (openText.P ? 3 : 4);
+  check(s.valid && s.points.length === openPts && s.senses.length === openText['trimcurves.sense'].length,
+    `opened ${openName} through the file picker (${s.points.length} points, ${s.senses.length} loops, status "${s.status}")`);
+  const imgOpen = await shot('14-opened-file.png');
+  const chOpen = changedShare(beforeOpen, imgOpen, s.rects.diagram);
+  check(chOpen > 0.05, `the diagram changed after opening the file (${(100 * chOpen).toFixed(1)}% of pixels)`);
+
+  // ---- the File menu: downloads (save JSON, OBJ, GLB, PNG) and opening a file ----
   async function download(item) {
     const rect = await openMenu('menu_file', item);
-    await shot(`menu-${item}.png`);
+    await shot(`15-menu-${item}.png`);
     const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.mouse.click(...center(rect))]);
     await settle();
     return { name: dl.suggestedFilename(), bytes: fs.readFileSync(await dl.path()) };
@@ -265,7 +381,7 @@ try {
   const png = (await download('file_png')).bytes;
   const pimg = PNG.sync.read(png);
   check(pimg.width === 1024 && pimg.height === 1024, `PNG diagram export: ${pimg.width}x${pimg.height}`);
-  fs.writeFileSync(path.join(artifacts, '09-exported-diagram.png'), png);
+  fs.writeFileSync(path.join(artifacts, '16-exported-diagram.png'), png);
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {

@@ -7,10 +7,16 @@ use std::sync::Arc;
 use egui::{Rect, Ui};
 use serde::{Deserialize, Serialize};
 
+use nurbs_patch::RawPatch;
+
 use crate::preview::{self, PreviewMesh};
+use crate::refine::{self, Dir};
 use crate::state::Editor;
 use crate::view3d::{self, Camera, GpuData, Renderer, Show3d};
 use crate::{diagram_view, panels, platform, EXAMPLES};
+
+/// Isoparm samples per knot span (see [`preview::isoparms`]).
+pub const ISO_PER_SPAN: usize = 8;
 
 /// The example loaded on first start.
 pub const DEFAULT_EXAMPLE: &str = "trimmed-bicubic.json";
@@ -50,6 +56,39 @@ impl Default for Settings {
 #[must_use]
 pub fn example(name: &str) -> Option<&'static str> {
     EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// Milliseconds of each phase, as last measured: the re-mesh phases are those of the last
+/// re-mesh, the others of the last UI pass. Shown in the stats and published for tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timings {
+    /// The core's validation of the last edit.
+    pub validate: f64,
+    /// The core's tessellation (part of `remesh`).
+    pub tessellate: f64,
+    /// Isoparms at the knots, cut to the kept region (part of `remesh`).
+    pub isoparms: f64,
+    /// Vertex arrays for the GPU (part of `remesh`).
+    pub buffers: f64,
+    /// The whole last re-mesh: tessellation, isoparms, vertex arrays.
+    pub remesh: f64,
+    /// The core's diagram scene (rebuilt when the document, mesh or view size changes).
+    pub scene: f64,
+    /// The menu, side and validation panels.
+    pub panels: f64,
+    /// The 3D and diagram views (their egui shapes, handles; `scene` included).
+    pub views: f64,
+    /// Writing the state for tests (`window.__nurbsEditor`).
+    pub publish: f64,
+    /// The whole UI pass (everything above that ran this frame).
+    pub ui: f64,
+    /// The previous frame's CPU time as eframe measures it (UI pass, egui tessellation and GL
+    /// painting); 0 when unknown (native tests).
+    pub cpu_frame: f64,
+}
+
+fn since(t: web_time::Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1000.0
 }
 
 type SceneKey = (u64, Option<(u64, u64)>, u32, u32, bool);
@@ -98,10 +137,16 @@ pub struct EditorApp {
     /// The selected control point (table row / 3D handle).
     pub selected_point: Option<usize>,
     frame: u64,
-    /// Milliseconds of the last UI pass (including any re-mesh).
-    pub frame_ms: f64,
+    /// Milliseconds of each phase.
+    pub timings: Timings,
+    /// How many re-meshes ran (published, so tests can tell the frames that re-meshed).
+    pub remesh_count: u64,
     /// A message for the status line (exports etc.).
     pub status: String,
+    /// The row/column edits offered for the document revision they were computed for:
+    /// `[add u, add v, remove u, remove v]` (computed once per revision, not every frame).
+    line_edits: Option<(u64, [Option<RawPatch>; 4])>,
+    doc_state: std::cell::RefCell<Option<(u64, String)>>,
 }
 
 impl EditorApp {
@@ -124,9 +169,30 @@ impl EditorApp {
             trim_handles: Vec::new(),
             selected_point: None,
             frame: 0,
-            frame_ms: 0.0,
+            timings: Timings::default(),
+            remesh_count: 0,
             status: String::new(),
+            line_edits: None,
+            doc_state: std::cell::RefCell::new(None),
         }
+    }
+
+    /// The document after adding (`add`) or removing a row (`Dir::V`) or column (`Dir::U`), or
+    /// `None` when that edit is not possible (cached per document revision).
+    pub fn line_edit(&mut self, dir: Dir, add: bool) -> Option<&RawPatch> {
+        let rev = self.editor.revision();
+        if self.line_edits.as_ref().is_none_or(|(r, _)| *r != rev) {
+            let raw = self.editor.raw();
+            let edits = [
+                refine::add_line(raw, Dir::U),
+                refine::add_line(raw, Dir::V),
+                refine::remove_line(raw, Dir::U),
+                refine::remove_line(raw, Dir::V),
+            ];
+            self.line_edits = Some((rev, edits));
+        }
+        let k = usize::from(dir == Dir::V) + if add { 0 } else { 2 };
+        self.line_edits.as_ref().and_then(|(_, e)| e[k].as_ref())
     }
 
     /// The absolute tolerance for the current patch.
@@ -144,10 +210,18 @@ impl EditorApp {
         self.mesh_key = Some(key);
         let Some(patch) = self.editor.patch() else { return };
         let tol = self.tolerance();
+        let t0 = web_time::Instant::now();
         self.mesh = preview::mesh(patch, tol);
-        let iso = preview::isoparms(patch, 160, self.mesh.region.as_deref());
+        self.timings.tessellate = self.mesh.ms;
+        let t = web_time::Instant::now();
+        let iso = preview::isoparms(patch, ISO_PER_SPAN, self.mesh.region.as_deref());
+        self.timings.isoparms = since(t);
         let size = preview::model_size(patch) as f32;
+        let t = web_time::Instant::now();
         self.gpu = Arc::new(GpuData::build(self.editor.patch_revision() * 1_000_003 + self.frame, &self.mesh, &iso, size * 0.03));
+        self.timings.buffers = since(t);
+        self.timings.remesh = since(t0);
+        self.remesh_count += 1;
         if self.settings.fit_pending {
             let (lo, hi) = patch.surface().control_bounds();
             self.settings.camera.fit([lo.x as f32, lo.y as f32, lo.z as f32], [hi.x as f32, hi.y as f32, hi.z as f32]);
@@ -245,6 +319,7 @@ impl EditorApp {
 
         self.refresh_mesh();
 
+        let t = web_time::Instant::now();
         egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self, &mut cmds));
         egui::Panel::bottom("validation").resizable(true).default_size(110.0).show(ui, |ui| {
             panels::validation(ui, self);
@@ -252,14 +327,20 @@ impl EditorApp {
         egui::Panel::left("attributes").resizable(true).default_size(340.0).show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| panels::side(ui, self));
         });
+        self.timings.panels = since(t);
+        let t = web_time::Instant::now();
         egui::CentralPanel::default().show(ui, |ui| self.views(ui));
+        self.timings.views = since(t);
 
         for c in cmds {
             self.run(&ctx, c);
         }
         self.refresh_mesh();
-        self.frame_ms = t0.elapsed().as_secs_f64() * 1000.0;
+        self.timings.validate = self.editor.validate_ms();
+        let t = web_time::Instant::now();
         platform::publish(&self.state_json());
+        self.timings.publish = since(t);
+        self.timings.ui = since(t0);
     }
 
     fn views(&mut self, ui: &mut Ui) {
@@ -296,9 +377,11 @@ impl EditorApp {
         let loops = self.editor.loops();
         let key = (self.editor.revision(), self.mesh_key, right.size().round().x as u32, right.size().round().y as u32, self.settings.mesh_overlay);
         if self.scene.as_ref().is_none_or(|(k, _)| *k != key) {
+            let t = web_time::Instant::now();
             let valid = if self.editor.is_valid() { self.editor.patch() } else { None };
             let scene = diagram_view::build(self.editor.raw(), valid, &self.mesh, right.size(), self.settings.mesh_overlay);
             self.scene = Some((key, scene));
+            self.timings.scene = since(t);
         }
         let scene = self.scene.as_ref().and_then(|(_, s)| s.as_ref());
         let mut uid = ui.new_child(egui::UiBuilder::new().max_rect(right));
@@ -345,33 +428,46 @@ impl EditorApp {
     pub fn state_json(&self) -> String {
         let r = |rect: &Rect| [rect.left(), rect.top(), rect.width(), rect.height()];
         let rects: serde_json::Map<String, serde_json::Value> = self.rects.iter().map(|(k, v)| (k.clone(), serde_json::json!(r(v)))).collect();
-        let report = self.editor.report();
-        let loops = self.editor.loops().unwrap_or_default();
-        let points: Vec<[f64; 4]> = (0..self.editor.point_count()).filter_map(|k| self.editor.point(k)).collect();
-        serde_json::json!({
+        let frame = serde_json::json!({
             "ready": self.editor.patch().is_some() && self.frame > 1,
             "frame": self.frame,
-            "valid": self.editor.is_valid(),
-            "errors": report.errors.iter().map(|e| serde_json::json!({"attribute": e.attribute, "index": e.index, "message": e.message()})).collect::<Vec<_>>(),
-            "warnings": report.warnings.iter().map(|w| serde_json::json!({"attribute": w.attribute, "index": w.index, "message": w.message()})).collect::<Vec<_>>(),
             "triangles": self.mesh.triangle_count(),
             "vertices": self.mesh.positions.len(),
             "maxDeviation": self.mesh.max_deviation,
             "tolerance": self.tolerance(),
             "toleranceRel": self.settings.tolerance_rel,
-            "remeshMs": self.mesh.ms,
-            "frameMs": self.frame_ms,
-            "senses": loops.iter().map(|l| l.sense).collect::<Vec<_>>(),
-            "points": points,
-            "revision": self.editor.revision(),
-            "canUndo": self.editor.can_undo(),
-            "canRedo": self.editor.can_redo(),
+            "remeshMs": self.timings.remesh,
+            "frameMs": self.timings.ui,
+            "timings": self.timings,
+            "remeshCount": self.remesh_count,
             "selection": self.editor.selection.as_ref().map(|s| serde_json::json!({"attribute": s.attribute, "index": s.index})),
             "status": self.status,
             "rects": rects,
             "handles3d": self.handles3d.iter().map(|(k, p)| serde_json::json!([k, p.x, p.y])).collect::<Vec<_>>(),
             "trimHandles": self.trim_handles.iter().map(|(l, c, k, p)| serde_json::json!([l, c, k, p.x, p.y])).collect::<Vec<_>>(),
         })
-        .to_string()
+        .to_string();
+        // The document's part changes only with its revision: serialised once per revision.
+        let rev = self.editor.revision();
+        let mut cache = self.doc_state.borrow_mut();
+        if cache.as_ref().is_none_or(|(r, _)| *r != rev) {
+            let report = self.editor.report();
+            let loops = self.editor.loops().unwrap_or_default();
+            let points: Vec<[f64; 4]> = (0..self.editor.point_count()).filter_map(|k| self.editor.point(k)).collect();
+            let doc = serde_json::json!({
+                "valid": self.editor.is_valid(),
+                "errors": report.errors.iter().map(|e| serde_json::json!({"attribute": e.attribute, "index": e.index, "message": e.message()})).collect::<Vec<_>>(),
+                "warnings": report.warnings.iter().map(|w| serde_json::json!({"attribute": w.attribute, "index": w.index, "message": w.message()})).collect::<Vec<_>>(),
+                "senses": loops.iter().map(|l| l.sense).collect::<Vec<_>>(),
+                "points": points,
+                "revision": rev,
+                "canUndo": self.editor.can_undo(),
+                "canRedo": self.editor.can_redo(),
+            });
+            *cache = Some((rev, doc.to_string()));
+        }
+        let doc = cache.as_ref().map_or("{}", |(_, d)| d.as_str());
+        // Both are JSON objects: join their members.
+        format!("{},{}", &frame[..frame.len() - 1], &doc[1..])
     }
 }

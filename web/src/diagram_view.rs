@@ -166,10 +166,7 @@ pub fn paint_scene(painter: &egui::Painter, rect: Rect, scene: &Scene) {
                 let len = d.length();
                 if len > 0.0 {
                     let d = Vec2::new((d.x / len) as f32, (d.y / len) as f32);
-                    let n = Vec2::new(-d.y, d.x);
-                    let tip = at(*tip);
-                    let base = tip - d * *size;
-                    p.add(egui::Shape::convex_polygon(vec![tip, base + n * (size * 0.45), base - n * (size * 0.45)], color(*c), Stroke::NONE));
+                    arrow_head(p, at(*tip), d, *size, color(*c), Stroke::new(0.8, Color32::from_rgba_unmultiplied(255, 255, 255, 200)));
                 }
             }
             Shape::Label { at: a, offset, anchor, text, size, bold: _, color: c } => {
@@ -178,30 +175,68 @@ pub fn paint_scene(painter: &egui::Painter, rect: Rect, scene: &Scene) {
             }
         }
     }
-    // Legend.
-    let font = FontId::proportional(scene.font_size);
+    // Legend: the same swatches as the core's PNG (src/diagram/raster.rs), at the core's layout.
+    let f = scene.font_size;
+    let font = FontId::proportional(f);
     for (row, entries) in scene.legend_rows.iter().enumerate() {
-        let y = rect.top() + scene.legend_origin[1] + row as f32 * scene.legend_row_height + 0.5 * scene.legend_row_height;
+        let y = rect.top() + scene.legend_origin[1] + (row as f32 + 0.5) * scene.legend_row_height;
         for &(idx, x) in entries {
             let Some(e) = scene.legend.get(idx) else { continue };
             let x = rect.left() + x;
-            let sw = Rect::from_min_size(Pos2::new(x, y - 0.35 * scene.font_size), Vec2::splat(0.7 * scene.font_size));
+            let (sw, sh) = (1.6 * f, 0.9 * f);
+            let c = Pos2::new(x + 0.5 * sw, y);
+            let half = Vec2::new(0.5 * sw, 0.0);
             match e.swatch {
-                Swatch::Fill(c) => {
-                    painter.rect_filled(sw, 0.0, color(c));
+                Swatch::Fill(col) => {
+                    painter.rect_filled(Rect::from_center_size(c, Vec2::new(sw, sh)), 0.0, color(col));
                 }
-                Swatch::OutlinedFill(c, l) => {
-                    painter.rect(sw, 0.0, color(c), stroke(&l), egui::StrokeKind::Middle);
+                Swatch::OutlinedFill(col, l) => {
+                    painter.rect(Rect::from_center_size(c, Vec2::new(sw, sh)), 0.0, color(col), stroke(&l), egui::StrokeKind::Middle);
                 }
                 Swatch::Line(l) => {
-                    painter.line_segment([sw.left_center(), sw.right_center()], stroke(&l));
+                    painter.line_segment([c - half, c + half], stroke(&l));
                 }
-                Swatch::Arrow(c) | Swatch::Marker(_, c) => {
-                    painter.circle_filled(sw.center(), 0.3 * scene.font_size, color(c));
+                Swatch::Arrow(col) => {
+                    painter.line_segment([c - half, c + half], Stroke::new(1.5, color(col)));
+                    arrow_head(painter, c + half, Vec2::X, 0.75 * f, color(col), Stroke::NONE);
+                }
+                Swatch::Marker(kind, col) => {
+                    let r = 0.32 * f;
+                    match kind {
+                        MarkerKind::Circle => {
+                            painter.circle_filled(c, r, color(col));
+                        }
+                        MarkerKind::Square => {
+                            painter.rect(Rect::from_center_size(c, Vec2::splat(2.0 * r)), 0.0, Color32::WHITE, Stroke::new(1.2, color(col)), egui::StrokeKind::Middle);
+                        }
+                        MarkerKind::Cross => {
+                            let s = Stroke::new(2.0, color(col));
+                            painter.line_segment([c - Vec2::splat(r), c + Vec2::splat(r)], s);
+                            painter.line_segment([c + Vec2::new(-r, r), c + Vec2::new(r, -r)], s);
+                        }
+                    }
                 }
             }
-            painter.text(Pos2::new(sw.right() + 4.0, y), Align2::LEFT_CENTER, &e.text, font.clone(), color(scene.text_color));
+            painter.text(Pos2::new(x + sw + 0.4 * f, y), Align2::LEFT_CENTER, &e.text, font.clone(), color(scene.text_color));
         }
+    }
+}
+
+/// The core's arrowhead (src/diagram/raster.rs `arrow_path`): a notched head of length `size`
+/// with its tip at `tip`, pointing along the unit `d`; drawn as two triangles (it is concave).
+fn arrow_head(p: &egui::Painter, tip: Pos2, d: Vec2, size: f32, fill: Color32, outline: Stroke) {
+    let n = Vec2::new(-d.y, d.x);
+    let base = tip - d * size;
+    let (l, r, notch) = (base + n * (0.42 * size), base - n * (0.42 * size), base + d * (0.25 * size));
+    let mut m = egui::Mesh::default();
+    for q in [tip, l, notch, r] {
+        m.colored_vertex(q, fill);
+    }
+    m.add_triangle(0, 1, 2);
+    m.add_triangle(0, 2, 3);
+    p.add(egui::Shape::mesh(m));
+    if outline != Stroke::NONE {
+        p.add(egui::Shape::closed_line(vec![tip, l, notch, r], outline));
     }
 }
 

@@ -98,38 +98,38 @@ fn section(ui: &mut Ui, app: &mut EditorApp, title: &str, attrs: &[&str], open: 
 }
 
 fn surface_ui(ui: &mut Ui, app: &mut EditorApp) {
-    let raw = app.editor.raw().clone();
+    let (nu, nv) = (app.editor.raw().nu, app.editor.raw().nv);
     egui::Grid::new("counts").num_columns(4).show(ui, |ui| {
         for (dir, name, oname) in [(Dir::U, "nu", "uorder"), (Dir::V, "nv", "vorder")] {
-            let n = if dir == Dir::U { raw.nu } else { raw.nv };
+            let n = if dir == Dir::U { nu } else { nv };
             label(ui, app, name, name);
             ui.label(n.map_or("—".into(), |x| format!("{x}")));
             let line = if dir == Dir::U { "column" } else { "row" };
             ui.horizontal(|ui| {
-                let add = refine::add_line(&raw, dir);
-                let r = ui.add_enabled(add.is_some(), egui::Button::new("+")).on_hover_text(format!("add a {line} by knot insertion (shape unchanged)"));
+                let can = app.line_edit(dir, true).is_some();
+                let r = ui.add_enabled(can, egui::Button::new("+")).on_hover_text(format!("add a {line} by knot insertion (shape unchanged)"));
                 app.rects.insert(format!("add_{name}"), r.rect);
                 if r.clicked() {
-                    if let Some(new) = add {
+                    if let Some(new) = app.line_edit(dir, true).cloned() {
                         app.editor.edit(None, |r| *r = new);
                     }
                 }
-                let rem = refine::remove_line(&raw, dir);
-                let r = ui.add_enabled(rem.is_some(), egui::Button::new("−")).on_hover_text(format!("remove a {line} by removing the interior knot that changes the net least (exact when removable)"));
+                let can = app.line_edit(dir, false).is_some();
+                let r = ui.add_enabled(can, egui::Button::new("−")).on_hover_text(format!("remove a {line} by removing the interior knot that changes the net least (exact when removable)"));
                 app.rects.insert(format!("remove_{name}"), r.rect);
                 if r.clicked() {
-                    if let Some(new) = rem {
+                    if let Some(new) = app.line_edit(dir, false).cloned() {
                         app.editor.edit(None, |r| *r = new);
                     }
                 }
             });
             ui.end_row();
             label(ui, app, oname, oname);
-            let o = if dir == Dir::U { raw.uorder } else { raw.vorder };
+            let o = if dir == Dir::U { app.editor.raw().uorder } else { app.editor.raw().vorder };
             let mut ov = o.unwrap_or(4.0) as i64;
             let r = ui.add(egui::DragValue::new(&mut ov).range(2..=10).speed(0.05));
             if r.changed() {
-                if let Some(new) = refine::set_order(&raw, dir, ov as usize) {
+                if let Some(new) = refine::set_order(app.editor.raw(), dir, ov as usize) {
                     app.editor.edit(None, |r| *r = new);
                 }
             }
@@ -140,7 +140,9 @@ fn surface_ui(ui: &mut Ui, app: &mut EditorApp) {
     ui.separator();
     ui.label("Active range (empty = the default of D4)");
     egui::Grid::new("range").num_columns(3).show(ui, |ui| {
-        for (name, get) in [("umin", raw.umin), ("umax", raw.umax), ("vmin", raw.vmin), ("vmax", raw.vmax)] {
+        let raw = app.editor.raw();
+        let range = [("umin", raw.umin), ("umax", raw.umax), ("vmin", raw.vmin), ("vmax", raw.vmax)];
+        for (name, get) in range {
             label(ui, app, name, name);
             let mut on = get.is_some();
             if ui.checkbox(&mut on, "").changed() {
@@ -334,12 +336,27 @@ fn tess_ui(ui: &mut Ui, app: &mut EditorApp) {
         ui.label("deviation");
         ui.label(format!("{:.3e} (tolerance {:.3e})", m.max_deviation, m.tolerance));
         ui.end_row();
+        let t = &app.timings;
         ui.label("re-mesh");
-        ui.label(format!("{:.2} ms", m.ms));
+        ui.label(format!("{:.2} ms", t.remesh)).on_hover_text(format!(
+            "tessellation {:.2} ms, isoparms {:.2} ms, vertex arrays {:.2} ms",
+            t.tessellate, t.isoparms, t.buffers
+        ));
         ui.end_row();
-        ui.label("UI frame");
-        ui.label(format!("{:.2} ms", app.frame_ms));
+        ui.label("validation");
+        ui.label(format!("{:.2} ms", t.validate));
         ui.end_row();
+        ui.label("UI pass");
+        ui.label(format!("{:.2} ms", t.ui)).on_hover_text(format!(
+            "panels {:.2} ms, views {:.2} ms (diagram scene {:.2} ms), state {:.2} ms",
+            t.panels, t.views, t.scene, t.publish
+        ));
+        ui.end_row();
+        if t.cpu_frame > 0.0 {
+            ui.label("frame (CPU)");
+            ui.label(format!("{:.2} ms", t.cpu_frame)).on_hover_text("the previous frame: UI pass, egui tessellation and GL painting");
+            ui.end_row();
+        }
     });
     if let Some(e) = &m.error {
         ui.colored_label(Color32::RED, e);

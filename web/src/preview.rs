@@ -3,6 +3,7 @@
 
 use std::sync::Arc;
 
+use glam::DVec2;
 use nurbs_patch::{Mesh, Patch, TessellateOptions, TrimRegion};
 
 /// The most triangles the editor asks the core for.
@@ -74,10 +75,34 @@ pub fn mesh(patch: &Patch, tolerance: f64) -> PreviewMesh {
     }
 }
 
+/// Bisection steps that place an isoparm's cut at the kept region's boundary (to 2^-10 of a
+/// sample step).
+const CUT_STEPS: usize = 10;
+
 /// The isoparametric curves at the distinct knots inside the active range (both directions),
 /// evaluated by the core and cut to the kept region (the core's D6 classification, `region`).
+/// Each curve is sampled `per_span` times per knot span along it (at least 24, at most 160
+/// times); where a sample's classification changes, the cut is found by bisection, so the
+/// curves end at the trim boundary rather than at the nearest sample.
 #[must_use]
-pub fn isoparms(patch: &Patch, samples: usize, region: Option<&TrimRegion>) -> Vec<Vec<[f32; 3]>> {
+pub fn isoparms(patch: &Patch, per_span: usize, region: Option<&TrimRegion>) -> Vec<Vec<[f32; 3]>> {
+    let s = patch.surface();
+    isoparms_uv(patch, per_span, region)
+        .iter()
+        .map(|line| {
+            line.iter()
+                .map(|q| {
+                    let p = s.point_unchecked(q.x, q.y);
+                    [p.x as f32, p.y as f32, p.z as f32]
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The pieces of [`isoparms`] in (u, v), before they are evaluated on the surface.
+#[must_use]
+pub fn isoparms_uv(patch: &Patch, per_span: usize, region: Option<&TrimRegion>) -> Vec<Vec<DVec2>> {
     let s = patch.surface();
     let (ur, vr) = (s.u_range(), s.v_range());
     let mut out = Vec::new();
@@ -86,29 +111,55 @@ pub fn isoparms(patch: &Patch, samples: usize, region: Option<&TrimRegion>) -> V
         v.dedup();
         v
     };
-    let mut trace = |uv: &dyn Fn(f64) -> (f64, f64)| {
-        let mut cur: Vec<[f32; 3]> = Vec::new();
+    let (uk, vk) = (distinct(s.u_knots().knots(), ur.min, ur.max), distinct(s.v_knots().knots(), vr.min, vr.max));
+    let samples_along = |k: &[f64]| (per_span * k.len().saturating_sub(1)).clamp(24, 160);
+    let mut trace = |samples: usize, uv: &dyn Fn(f64) -> DVec2| {
+        let kept = |t: f64| region.is_none_or(|r| r.contains(uv(t)));
+        let point = |t: f64| uv(t);
+        let mut cur: Vec<DVec2> = Vec::new();
+        let mut prev: Option<(f64, bool)> = None;
         for k in 0..=samples {
-            let (u, v) = uv(k as f64 / samples as f64);
-            let kept = region.is_none_or(|r| r.contains(glam::DVec2::new(u, v)));
-            if kept {
-                let p = s.point_unchecked(u, v);
-                cur.push([p.x as f32, p.y as f32, p.z as f32]);
-            } else if cur.len() > 1 {
-                out.push(std::mem::take(&mut cur));
-            } else {
-                cur.clear();
+            let t = k as f64 / samples as f64;
+            let here = kept(t);
+            if let Some((t0, was)) = prev {
+                if was != here {
+                    // The boundary lies between t0 and t: bisect to it, keep the kept side.
+                    let (mut a, mut b) = (t0, t);
+                    for _ in 0..CUT_STEPS {
+                        let m = 0.5 * (a + b);
+                        if kept(m) == was {
+                            a = m;
+                        } else {
+                            b = m;
+                        }
+                    }
+                    if was {
+                        cur.push(point(a));
+                        if cur.len() > 1 {
+                            out.push(std::mem::take(&mut cur));
+                        }
+                        cur.clear();
+                    } else {
+                        cur.push(point(b));
+                    }
+                }
             }
+            if here {
+                cur.push(point(t));
+            }
+            prev = Some((t, here));
         }
         if cur.len() > 1 {
             out.push(cur);
         }
     };
-    for u in distinct(s.u_knots().knots(), ur.min, ur.max) {
-        trace(&|t| (u, vr.lerp(t)));
+    let nv = samples_along(&vk);
+    for &u in &uk {
+        trace(nv, &|t| DVec2::new(u, vr.lerp(t)));
     }
-    for v in distinct(s.v_knots().knots(), vr.min, vr.max) {
-        trace(&|t| (ur.lerp(t), v));
+    let nu = samples_along(&uk);
+    for &v in &vk {
+        trace(nu, &|t| DVec2::new(ur.lerp(t), v));
     }
     out
 }

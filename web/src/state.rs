@@ -34,6 +34,7 @@ pub struct Editor {
     coalesce: Option<String>,
     revision: u64,
     patch_revision: u64,
+    validate_ms: f64,
     /// The attribute selected in the validation panel (the attribute editor highlights it).
     pub selection: Option<Selection>,
 }
@@ -53,6 +54,7 @@ impl Editor {
             coalesce: None,
             revision: 0,
             patch_revision: 0,
+            validate_ms: 0.0,
             selection: None,
         };
         e.revalidate();
@@ -193,8 +195,17 @@ impl Editor {
         self.revalidate();
     }
 
+    /// Milliseconds the core's validation of the last change took.
+    #[must_use]
+    pub fn validate_ms(&self) -> f64 {
+        self.validate_ms
+    }
+
     fn revalidate(&mut self) {
-        match Patch::from_raw(self.raw.clone()) {
+        let t0 = web_time::Instant::now();
+        let result = Patch::from_raw(self.raw.clone());
+        self.validate_ms = t0.elapsed().as_secs_f64() * 1000.0;
+        match result {
             Ok(p) => {
                 self.report = Report { errors: Vec::new(), warnings: p.warnings().to_vec() };
                 self.patch = Some(p);

@@ -7,7 +7,8 @@ use crate::app::{EditorApp, Settings};
 struct WebApp(EditorApp);
 
 impl eframe::App for WebApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.0.timings.cpu_frame = frame.info().cpu_usage.map_or(0.0, |s| f64::from(s) * 1000.0);
         self.0.ui(ui);
     }
 

@@ -282,3 +282,44 @@ fn headless_ui_drag_of_a_control_point_moves_it() {
     app.editor.undo();
     assert_eq!(app.editor.point(k).unwrap(), before);
 }
+
+#[test]
+fn isoparms_are_cut_at_the_trim_boundary() {
+    use nurbs_patch_editor::preview;
+    let e = bicubic();
+    let patch = e.patch().unwrap();
+    let region = nurbs_patch::TrimRegion::new(patch, 1e-3 * preview::model_size(patch));
+    let s = patch.surface();
+    let (ur, vr) = (s.u_range(), s.v_range());
+    let lines = preview::isoparms_uv(patch, 8, Some(&region));
+    let untrimmed = preview::isoparms_uv(patch, 8, None);
+    // Untrimmed: one whole line per distinct knot in the range, in each direction.
+    let distinct = |k: &[f64], lo: f64, hi: f64| {
+        let mut v: Vec<f64> = k.iter().copied().filter(|&t| t >= lo && t <= hi).collect();
+        v.dedup();
+        v.len()
+    };
+    assert_eq!(untrimmed.len(), distinct(s.u_knots().knots(), ur.min, ur.max) + distinct(s.v_knots().knots(), vr.min, vr.max));
+    assert!(lines.len() > 2, "{} pieces", lines.len());
+    let step = 1e-4 * (ur.max - ur.min).max(vr.max - vr.min);
+    let on_range_edge = |q: glam::DVec2| {
+        [q.x - ur.min, ur.max - q.x, q.y - vr.min, vr.max - q.y].iter().any(|d| d.abs() < 1e-12)
+    };
+    let mut cut_ends = 0;
+    for line in &lines {
+        assert!(line.len() >= 2);
+        for q in line {
+            assert!(region.contains(*q), "a kept isoparm point {q} is outside the kept region");
+        }
+        // Each end is on the range's edge, or a step beyond it along the line leaves the region.
+        for (end, next) in [(line[0], line[1]), (line[line.len() - 1], line[line.len() - 2])] {
+            if on_range_edge(end) {
+                continue;
+            }
+            let beyond = end + (end - next).normalize() * step;
+            assert!(!region.contains(beyond), "the piece ending at {end} continues into the kept region");
+            cut_ends += 1;
+        }
+    }
+    assert!(cut_ends >= 4, "the hole cuts isoparms ({cut_ends} cut ends)");
+}
