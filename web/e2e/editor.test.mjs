@@ -55,9 +55,9 @@ page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text(
 page.on('pageerror', (e) => consoleErrors.push(String(e)));
 
 const state = () => page.evaluate(() => window.__nurbsEditor);
-async function waitFor(pred, what, timeout = 20000) {
+async function waitFor(pred, what, timeout = 20000, arg = null) {
   try {
-    await page.waitForFunction(pred, null, { timeout, polling: 100 });
+    await page.waitForFunction(pred, arg, { timeout, polling: 100 });
     return true;
   } catch {
     check(false, `timed out waiting for ${what}`);
@@ -108,11 +108,9 @@ const center = (r) => [r[0] + r[2] / 2, r[1] + r[3] / 2];
 async function openMenu(menu, item) {
   for (let attempt = 0; attempt < 3; attempt++) {
     await page.mouse.click(...center(await stableRect(menu)));
-    try {
-      return await stableRect(item, 4000);
-    } catch {
-      await page.keyboard.press('Escape'); // closed again (or never opened): retry
-    }
+    // A frame with the item (the menu opened), then the item's settled rect.
+    for (let i = 0; i < 40 && !(await state()).rects[item]; i++) await frames(1);
+    if ((await state()).rects[item]) return await stableRect(item, 30000);
   }
   throw new Error(`menu ${menu}: no ${item}`);
 }
@@ -154,7 +152,7 @@ try {
   const t0 = Date.now();
   await page.goto(base);
   await waitFor(() => window.__nurbsEditor && window.__nurbsEditor.ready && window.__nurbsEditor.triangles > 0, 'the app to report ready', 60000);
-  console.log(`     ready after ${Date.now() - t0} ms`);
+  console.log(`     ready after ${Date.now() - t0} ms; WebGL ${JSON.stringify(await page.evaluate(() => window.__nurbsRenderer))}`);
   await settle();
   let s = await state();
   check(s.valid === true, 'the bundled example is valid');
@@ -175,7 +173,7 @@ try {
   const tri0 = s.triangles;
   const sense0 = s.senses[0];
   await page.mouse.click(...center(s.rects.sense_0));
-  await waitFor((v) => window.__nurbsEditor.senses[0] !== v, 'the sense to toggle', 10000);
+  await waitFor((v) => window.__nurbsEditor.senses[0] !== v, 'the sense to toggle', 20000, sense0);
   await settle();
   s = await state();
   check(s.senses[0] === 1 - sense0, `loop 0 sense toggled ${sense0} -> ${s.senses[0]}`);
@@ -277,8 +275,13 @@ try {
   const exText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', exName), 'utf8'));
   const beforeEx = await shot('10-before-example.png');
   const rev0 = s.revision;
-  await page.mouse.click(...center(await openMenu('menu_examples', `example_${exName}`)));
-  await waitFor((r) => window.__nurbsEditor.revision > r, 'the example to load', 30000) && await frames(3);
+  // egui drops a click whose press and release are more than 0.8 s apart in its frames (a
+  // heavily loaded machine): pick the item again if nothing happened.
+  for (let attempt = 0; attempt < 3 && (await state()).revision === rev0; attempt++) {
+    await page.mouse.click(...center(await openMenu('menu_examples', `example_${exName}`)));
+    for (let i = 0; i < 20 && (await state()).revision === rev0; i++) await frames(1);
+  }
+  await waitFor((r) => window.__nurbsEditor.revision > r, 'the example to load', 30000, rev0) && await frames(3);
   s = await state();
   const exPts = exText.P.length / 3;
   check(s.valid && s.points.length === exPts && s.senses.length === exText['trimcurves.sense'].length
@@ -346,11 +349,16 @@ try {
   const openName = 'islands.json';
   const openText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', openName), 'utf8'));
   const beforeOpen = await shot('13-before-open.png');
-  const openRect = await openMenu('menu_file', 'file_open');
-  const [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 30000 }), page.mouse.click(...center(openRect))]);
+  let chooser = null;
+  for (let attempt = 0; attempt < 3 && !chooser; attempt++) {
+    const openRect = await openMenu('menu_file', 'file_open');
+    [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 20000 }).catch(() => null), page.mouse.click(...center(openRect))]);
+  }
+  if (!chooser) throw new Error('File > Open JSON… showed no file chooser');
   check(!chooser.isMultiple(), 'the file picker asks for one file');
   await chooser.setFiles(path.join(repo, 'examples', 'patches', openName));
-  await waitFor((n) => window.__nurbsEditor.status === `opened ${n}`, 'the opened file to load (the app repaints by itself when the file has been read)', 30000) && await frames(3);
+  for (let i = 0; i < 100 && (await state()).status !== `opened ${openName}`; i++) await frames(1);
+  await frames(3);
   s = await state();
   const openPts = (openText.P ?? openText.Pw).length / (openText.P ? 3 : 4);
   check(s.valid && s.points.length === openPts && s.senses.length === openText['trimcurves.sense'].length,
