@@ -26,8 +26,19 @@ fn untrimmed_examples_meet_the_tolerance_and_cover_the_range() {
 }
 
 #[test]
-fn trimmed_examples_meet_the_tolerance() {
-    for name in ["w3-trimmed-8x8.json", "trimmed-10x10-3loops.json", "trimmed-bicubic.json"] {
+fn every_example_meets_the_tolerance_with_a_clean_mesh() {
+    // Every bundled patch (loops crossing the range sides in both directions, islands,
+    // crossing loops, unclamped knots...): no mesh defect, every vertex on the surface, the
+    // dense-sampled deviation within the tolerance.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 10);
+    for name in &names {
         let p = load_example(name);
         let m = tessellate(&p, &TessellateOptions::DEFAULT).unwrap();
         assert!(m.triangle_count() > 10, "{name}");

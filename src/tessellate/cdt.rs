@@ -234,13 +234,14 @@ pub(crate) fn clip_segment(a: DVec2, b: DVec2, lo: DVec2, hi: DVec2) -> Option<(
     let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let mut s0 = None; // side snapped at t0: (axis, value)
     let mut s1 = None;
-    for (axis, p, q) in [
-        (0usize, -d.x, a.x - lo.x),
-        (0, d.x, hi.x - a.x),
-        (1, -d.y, a.y - lo.y),
-        (1, d.y, hi.y - a.y),
+    // (axis, p, q, the side's coordinate): each boundary of the box, crossed entering (p < 0)
+    // or leaving (p > 0); the crossing point is snapped onto that boundary.
+    for (axis, p, q, side) in [
+        (0usize, -d.x, a.x - lo.x, lo.x),
+        (0, d.x, hi.x - a.x, hi.x),
+        (1, -d.y, a.y - lo.y, lo.y),
+        (1, d.y, hi.y - a.y, hi.y),
     ] {
-        let side = if axis == 0 { if p < 0.0 { lo.x } else { hi.x } } else if p < 0.0 { lo.y } else { hi.y };
         if p == 0.0 {
             if q < 0.0 {
                 return None;
@@ -331,5 +332,36 @@ pub(crate) fn any_kept_area(region: &TrimRegion) -> bool {
     match input.triangulate(s, &[]) {
         Ok(t) => t.classify(region).contains(&Some(true)),
         Err(_) => false,
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clipping_snaps_onto_the_side_crossed_in_either_direction() {
+        let (lo, hi) = (DVec2::new(0.1, 0.0), DVec2::new(0.9, 0.8));
+        let p = DVec2::new;
+        // Entering and leaving through each side, both directions, crossing strictly inside.
+        let cases = [
+            (p(0.0, 0.4), p(0.5, 0.4), p(0.1, 0.4), p(0.5, 0.4)),
+            (p(0.5, 0.4), p(0.0, 0.4), p(0.5, 0.4), p(0.1, 0.4)),
+            (p(1.0, 0.4), p(0.5, 0.4), p(0.9, 0.4), p(0.5, 0.4)),
+            (p(0.5, 0.4), p(1.0, 0.4), p(0.5, 0.4), p(0.9, 0.4)),
+            (p(0.5, -0.2), p(0.5, 0.4), p(0.5, 0.0), p(0.5, 0.4)),
+            (p(0.5, 0.4), p(0.5, -0.2), p(0.5, 0.4), p(0.5, 0.0)),
+            (p(0.5, 1.0), p(0.5, 0.4), p(0.5, 0.8), p(0.5, 0.4)),
+            (p(0.5, 0.4), p(0.5, 1.0), p(0.5, 0.4), p(0.5, 0.8)),
+            // Through the whole box, right to left.
+            (p(1.3, 0.4), p(-0.3, 0.4), p(0.9, 0.4), p(0.1, 0.4)),
+        ];
+        for (a, b, ca, cb) in cases {
+            let (x, y) = clip_segment(a, b, lo, hi).expect("crosses the box");
+            assert!(x.distance(ca) < 1e-12 && y.distance(cb) < 1e-12, "{a:?}->{b:?}: {x:?} {y:?}");
+        }
+        // Touching the box at an end point only (the loops-beyond-range case): one point, no
+        // segment; and a segment entirely outside.
+        assert_eq!(clip_segment(p(0.936, 0.5967), p(0.9, 0.6), lo, hi), None);
+        assert_eq!(clip_segment(p(1.0, 0.1), p(1.2, 0.7), lo, hi), None);
     }
 }

@@ -196,7 +196,22 @@ pub(crate) fn flatten_segment(
     c: &FlattenCriteria,
     budget: &mut usize,
 ) -> Vec<FlatPoint> {
-    let eval = |t: f64| if t >= 1.0 { b } else { a.lerp(b, t) };
+    // `lerp` rounds (a * (1 - t) + b * t): keep a coordinate the two ends share exact, so the
+    // points of a range side stay exactly on it (a point 1 ulp outside the range would make
+    // slivers along the side).
+    let eval = |t: f64| {
+        if t >= 1.0 {
+            return b;
+        }
+        let mut p = a.lerp(b, t);
+        if a.x == b.x {
+            p.x = a.x;
+        }
+        if a.y == b.y {
+            p.y = a.y;
+        }
+        p
+    };
     // Cut at the knots crossed, so creases along the side get a vertex.
     let mut breaks = vec![0.0];
     let d = b - a;
