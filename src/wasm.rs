@@ -121,7 +121,7 @@ fn crate_error(e: &crate::Error) -> JsValue {
 fn patch_from_js(input: &JsValue) -> Result<Patch, crate::Error> {
     match read_patch(input)? {
         Input::Text(text) => Patch::from_json(&text),
-        Input::Raw(raw, errors) => Ok(crate::validate::validate_raw(raw, errors)?),
+        Input::Raw(raw, errors) => Ok(crate::validate::validate_raw(*raw, errors)?),
     }
 }
 
@@ -149,7 +149,7 @@ pub fn validate(input: &JsValue) -> JsValue {
                 return o;
             }
         },
-        Ok(Input::Raw(raw, errors)) => match crate::validate::validate_raw(raw, errors) {
+        Ok(Input::Raw(raw, errors)) => match crate::validate::validate_raw(*raw, errors) {
             Ok(p) => Report { errors: Vec::new(), warnings: p.warnings().to_vec() },
             Err(r) => r,
         },

@@ -36,7 +36,7 @@ pub(crate) enum Input {
     /// JSON text (parsed by the core's JSON reader).
     Text(String),
     /// An object converted to the raw form, with the type errors found on the way.
-    Raw(RawPatch, Vec<ValidationError>),
+    Raw(Box<RawPatch>, Vec<ValidationError>),
 }
 
 /// Reads a JSON string or a plain object.
@@ -64,7 +64,7 @@ pub(crate) fn read_patch(value: &JsValue) -> Result<Input, ParseError> {
         Ok(k) => k,
         Err(e) => {
             errors.push(unreadable("(object)", None, &e));
-            return Ok(Input::Raw(raw, errors));
+            return Ok(Input::Raw(Box::new(raw), errors));
         }
     };
     let mut unknown = 0usize;
@@ -100,7 +100,7 @@ pub(crate) fn read_patch(value: &JsValue) -> Result<Input, ParseError> {
             *array_slot(&mut raw, name) = Some(xs);
         }
     }
-    Ok(Input::Raw(raw, errors))
+    Ok(Input::Raw(Box::new(raw), errors))
 }
 
 /// Reads a flat array of numbers (plain or typed) named `name`, checking its length against
