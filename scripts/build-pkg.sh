@@ -35,7 +35,7 @@ mkdir -p "$OUT"
 wasm-bindgen --target web --no-typescript --out-dir "$OUT" --out-name nurbs_patch "$WASM"
 # wasm-bindgen 0.2.130 emits bulk-memory, sign-ext, mutable-globals, nontrapping-fptoint,
 # multivalue and reference-types as rustc's wasm32 target does by default.
-# -O2 rather than -Oz: the same size here (within 0.1%), and it keeps the speed of opt-level 2.
+# -O2 rather than -Oz: the same size here (within 0.1%), and faster code.
 "$TOOLS/node_modules/.bin/wasm-opt" -O2 --enable-bulk-memory --enable-sign-ext \
   --enable-mutable-globals --enable-nontrapping-float-to-int --enable-multivalue \
   --enable-reference-types $OPT_FEATURES \
