@@ -1,5 +1,6 @@
 //! Profiling aid: `cargo run --release --example tess_loop -- PATCH [N] [T_SCALE]` tessellates a
-//! patch N times at T_SCALE x the default tolerance and prints the figures.
+//! patch N times at T_SCALE x the default tolerance and prints the figures (the dense-sampled
+//! deviation is in `cargo bench --bench tessellate`).
 use nurbs_patch::{tessellate, Patch, TessellateOptions};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -17,36 +18,14 @@ fn main() {
     let el = start.elapsed().as_secs_f64() / n as f64;
     let cpu_ms = (cpu() - c0) / n as f64 * 1e3;
     println!(
-        "{} tris, {} verts, dev {:.3} T (dense {:.3} T), wall {:.3} ms, thread CPU {cpu_ms:.3} ms",
+        "{} tris, {} verts, dev {:.3} T, wall {:.3} ms, thread CPU {cpu_ms:.3} ms",
         m.triangle_count(),
         m.vertex_count(),
         m.max_deviation / t,
-        dense_deviation(&patch, &m) / t,
         el * 1e3
     );
     let (amin, share) = angles(&m);
     println!("    smallest angle {amin:.1} deg, {:.1}% of triangles below 20 deg", share * 100.0);
-}
-
-/// Largest deviation over a 16-step barycentric grid of every triangle.
-fn dense_deviation(patch: &Patch, mesh: &nurbs_patch::Mesh) -> f64 {
-    let s = patch.surface();
-    let n = 16;
-    let mut worst = 0.0f64;
-    for t in mesh.indices.chunks_exact(3) {
-        let p = [t[0], t[1], t[2]].map(|i| glam::DVec3::from(mesh.positions[i as usize]));
-        let uv = [t[0], t[1], t[2]].map(|i| glam::DVec2::from(mesh.uvs[i as usize]));
-        for i in 0..=n {
-            for j in 0..=(n - i) {
-                let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
-                let c = 1.0 - a - b;
-                let q = uv[0] * a + uv[1] * b + uv[2] * c;
-                let x = p[0] * a + p[1] * b + p[2] * c;
-                worst = worst.max(s.evaluate_unchecked(q.x, q.y).point.distance(x));
-            }
-        }
-    }
-    worst
 }
 
 /// Smallest 3D angle (degrees) and the share of triangles with an angle below 20 degrees.
