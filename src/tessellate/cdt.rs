@@ -38,23 +38,36 @@ impl HasPosition for TrimVertex {
 
 pub(crate) type Cdt = ConstrainedDelaunayTriangulation<TrimVertex>;
 
-/// The affine map between uv and the CDT's scaled plane.
+/// The affine map between uv and the CDT's scaled plane: scaled by the surface metric, then
+/// sheared by [`SHEAR`] (`x += SHEAR * y`).
+///
+/// The shear breaks the exact symmetries trim loops have in uv: the points of a circular hole are
+/// all cocircular, and so are the corners of axis-aligned rectangles, which sends spade's exact
+/// incircle predicate down its slow adaptive path for every test among them (about 7% of a
+/// trimmed tessellation's time before the shear). `SHEAR` is a power of two, so the sides
+/// `x = 0`, `y = 0` and `y = const` stay exactly straight in the plane; points on the side
+/// `x = max` can be one ulp off their line, and the zero-uv-area slivers that makes on the hull
+/// are classified as removed ([`TrimCdt::classify`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Scaling {
     pub origin: DVec2,
     pub scale: DVec2,
 }
 
+/// The shear of the CDT plane (see [`Scaling`]); small, so the plane stays close to the metric.
+const SHEAR: f64 = 1.0 / 64.0;
+
 impl Scaling {
     pub fn to_plane(&self, uv: DVec2) -> Point2<f64> {
         let p = (uv - self.origin) * self.scale;
+        let p = DVec2::new(p.x + SHEAR * p.y, p.y);
         // spade rejects non-zero magnitudes below 2^-142; such offsets are far below any
         // meaningful resolution of a plane spanning about 1.
         let flush = |x: f64| if x.abs() < 1e-40 { 0.0 } else { x };
         Point2::new(flush(p.x), flush(p.y))
     }
     pub fn to_uv(&self, p: Point2<f64>) -> DVec2 {
-        self.origin + DVec2::new(p.x, p.y) / self.scale
+        self.origin + DVec2::new(p.x - SHEAR * p.y, p.y) / self.scale
     }
     pub fn vertex(&self, uv: DVec2) -> TrimVertex {
         TrimVertex { pos: self.to_plane(uv), uv }
@@ -85,7 +98,10 @@ impl TrimCdt {
         let mut labels = vec![None; self.cdt.num_all_faces()];
         for face in self.cdt.inner_faces() {
             let [a, b, c] = face.vertices().map(|v| v.data().uv);
-            labels[face.fix().index()] = Some(region.contains((a + b + c) / 3.0));
+            // No area in uv (three points of one range side, see [`Scaling`]): not part of the
+            // range, whatever its centroid rounds to.
+            let flat = (b - a).perp_dot(c - a) == 0.0;
+            labels[face.fix().index()] = Some(!flat && region.contains((a + b + c) / 3.0));
         }
         labels
     }
