@@ -27,6 +27,7 @@
 
 pub(crate) mod cdt;
 mod refine;
+mod sampler;
 mod seed;
 
 use std::fmt;

@@ -20,6 +20,7 @@ use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
 use spade::{CdtEdge, Triangulation};
 
 use super::cdt::{scaling_for, CdtInput, TrimCdt, TrimVertex};
+use super::sampler::Sampler;
 use super::seed::{seeds, Seeding};
 use super::{TessellateError, TessellateOptions};
 use crate::mesh::Mesh;
@@ -184,6 +185,8 @@ fn edge_key(a: u32, b: u32) -> u64 {
 /// vertices, so a cached measure stays right while the triangle exists).
 struct Refiner<'a> {
     surface: &'a Surface,
+    /// Surface points for the error samples.
+    sampler: Sampler<'a>,
     region: &'a TrimRegion,
     t: TrimCdt,
     p3: Vec<DVec3>,
@@ -219,6 +222,7 @@ impl<'a> Refiner<'a> {
         let kept_face = t.classify(region).iter().map(|k| *k == Some(true)).collect();
         let mut r = Refiner {
             surface,
+            sampler: Sampler::new(surface, target),
             region,
             t,
             p3: Vec::with_capacity(2 * n),
@@ -407,11 +411,11 @@ impl<'a> Refiner<'a> {
         let mut err = 0.0f64;
         for k in 0..3 {
             let j = (k + 1) % 3;
-            let surface = self.surface;
+            let sampler = &self.sampler;
             e[k] = *self
                 .mid
                 .entry(edge_key(tri[k], tri[j]))
-                .or_insert_with(|| surface_point(surface, uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
+                .or_insert_with(|| sampler.point(uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
             let l = e[k].length();
             err = err.max(l);
             if !con[k] && l > worst_edge.0 {
@@ -419,7 +423,7 @@ impl<'a> Refiner<'a> {
             }
         }
         let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
-        let ec = (surface_point(self.surface, cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
+        let ec = (self.sampler.point(cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
         err = err.max(ec);
         // Quadratic model through the vertices (zero) and the edge midpoints:
         // e(l) = 4 (e01 l0 l1 + e12 l1 l2 + e20 l2 l0).
@@ -460,9 +464,9 @@ impl<'a> Refiner<'a> {
             let j = (k + 1) % 3;
             // Orient from the smaller index so both triangles share the samples.
             let (a, b) = if tri[k] < tri[j] { (k, j) } else { (j, k) };
-            let surface = self.surface;
+            let sampler = &self.sampler;
             let q = *self.quarter.entry(edge_key(tri[k], tri[j])).or_insert_with(|| {
-                [0.25, 0.75].map(|s| (surface_point(surface, uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
+                [0.25, 0.75].map(|s| (sampler.point(uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
             });
             for (i, s) in [0.25, 0.75].into_iter().enumerate() {
                 if q[i] > worst.0 {
