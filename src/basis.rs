@@ -16,7 +16,7 @@ use crate::model::KnotVector;
 
 /// The highest derivative order [`KnotVector::ders_basis_funs`] computes for any order (more is
 /// clamped to the degree anyway; this bounds the scratch space).
-const SMALL: usize = 8;
+pub(crate) const SMALL: usize = 8;
 
 impl KnotVector {
     /// The knot span index `s` with `knots[s] <= t < knots[s+1]`, within `[order-1, count-1]`

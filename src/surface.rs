@@ -137,9 +137,20 @@ impl Surface {
 
     /// S, dS/du, dS/dv in the given spans (the fast special case of `ders_at` with `nd = 1`).
     fn first_ders(&self, su: usize, sv: usize, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
+        // Scratch sized for the common orders (zeroing MAX_ORDER-sized arrays cost more than
+        // the arithmetic); the same operations either way.
+        if self.u.order.max(self.v.order) <= crate::basis::SMALL {
+            self.first_ders_in::<{ crate::basis::SMALL }>(su, sv, u, v)
+        } else {
+            self.first_ders_in::<MAX_ORDER>(su, sv, u, v)
+        }
+    }
+
+    #[inline(always)]
+    fn first_ders_in<const M: usize>(&self, su: usize, sv: usize, u: f64, v: f64) -> (DVec3, DVec3, DVec3) {
         let (pu, pv) = (self.u.order, self.v.order);
-        let (mut nu, mut du) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
-        let (mut nv, mut dv) = ([0.0; MAX_ORDER], [0.0; MAX_ORDER]);
+        let (mut nu, mut du) = ([0.0; M], [0.0; M]);
+        let (mut nv, mut dv) = ([0.0; M], [0.0; M]);
         self.u.basis_funs_ders1(su, u, &mut nu, &mut du);
         self.v.basis_funs_ders1(sv, v, &mut nv, &mut dv);
         let nuc = self.u.count;

@@ -123,6 +123,27 @@ impl CdtInput {
         CdtInput { lo, hi, verts: Vec::new(), edges: Vec::new(), side_points: Vec::new() }
     }
 
+    /// Whether range side `k` (0 bottom, 1 right, 2 top, 3 left) bounds no kept area: no loop
+    /// or crease meets it and its midpoint is removed. Such a side needs no points but its
+    /// corners (nothing of it is meshed).
+    pub fn side_is_removed(&self, k: usize, region: &TrimRegion) -> bool {
+        let (lo, hi) = (self.lo, self.hi);
+        let on = |p: &DVec2| match k {
+            0 => p.y == lo.y,
+            1 => p.x == hi.x,
+            2 => p.y == hi.y,
+            _ => p.x == lo.x,
+        };
+        let mid = 0.5 * (lo + hi);
+        let m = match k {
+            0 => DVec2::new(mid.x, lo.y),
+            1 => DVec2::new(hi.x, mid.y),
+            2 => DVec2::new(mid.x, hi.y),
+            _ => DVec2::new(lo.x, mid.y),
+        };
+        !self.side_points.iter().any(on) && !region.contains(m)
+    }
+
     fn on_side(&self, p: DVec2) -> bool {
         p.x == self.lo.x || p.x == self.hi.x || p.y == self.lo.y || p.y == self.hi.y
     }

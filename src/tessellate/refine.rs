@@ -91,6 +91,9 @@ pub(super) fn run_with_region(
     let corners = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
     let sides: Vec<Vec<DVec2>> = (0..4)
         .map(|k| {
+            if input.side_is_removed(k, &region) {
+                return vec![corners[k], corners[(k + 1) % 4]];
+            }
             let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
             side.iter().map(|p| p.uv).collect()
         })
@@ -140,8 +143,18 @@ impl std::hash::Hasher for FastHasher {
         self.0
     }
     fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
+        // Integer arrays (the `[u32; 3]` triangle keys) arrive here as their raw bytes.
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(c);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut w = [0u8; 8];
+            w[..rest.len()].copy_from_slice(rest);
+            self.write_u64(u64::from_le_bytes(w));
         }
     }
     fn write_u32(&mut self, i: u32) {
