@@ -61,6 +61,14 @@ pub struct TessellateOptions {
     /// [`TessellateError::TooManyTriangles`] before allocating more. Default
     /// [`TessellateOptions::DEFAULT_MAX_TRIANGLES`].
     pub max_triangles: usize,
+    /// The smallest 3D angle (degrees) refinement aims for once the tolerance is met: a
+    /// triangle below it gets a point at its off-centre, unless it is already tiny (longest edge
+    /// below 4 tolerances), shaped by the tolerance (error above half of it: e.g. the long
+    /// strips along a cylinder, which are right) or the shape budget (half the triangles the
+    /// tolerance needed) is spent; so the bound holds where the tolerance allows, not
+    /// everywhere. Clamped to `[0, 30]`; 0 turns shape refinement off. Default
+    /// [`TessellateOptions::DEFAULT_MIN_ANGLE`].
+    pub min_angle: f64,
 }
 
 impl TessellateOptions {
@@ -69,9 +77,15 @@ impl TessellateOptions {
     /// The refinement drives each triangle's measured error below this fraction of the
     /// tolerance, so that the error between the measured points stays within it.
     pub const SAFETY: f64 = 0.9;
+    /// Default [`TessellateOptions::min_angle`], in degrees.
+    pub const DEFAULT_MIN_ANGLE: f64 = 20.0;
     /// The default options.
-    pub const DEFAULT: TessellateOptions =
-        TessellateOptions { tolerance: None, max_edge: None, max_triangles: Self::DEFAULT_MAX_TRIANGLES };
+    pub const DEFAULT: TessellateOptions = TessellateOptions {
+        tolerance: None,
+        max_edge: None,
+        max_triangles: Self::DEFAULT_MAX_TRIANGLES,
+        min_angle: Self::DEFAULT_MIN_ANGLE,
+    };
 
     /// Sets the tolerance (model units).
     #[must_use]
@@ -83,6 +97,12 @@ impl TessellateOptions {
     #[must_use]
     pub const fn with_max_edge(mut self, max_edge: f64) -> Self {
         self.max_edge = Some(max_edge);
+        self
+    }
+    /// Sets the smallest angle shape refinement aims for (degrees; 0 turns it off).
+    #[must_use]
+    pub const fn with_min_angle(mut self, degrees: f64) -> Self {
+        self.min_angle = degrees;
         self
     }
     /// Sets the triangle budget.

@@ -8,10 +8,21 @@
 //! midpoint of their worst interior edge (splitting it, so both neighbours improve) or their
 //! centroid. Proposals are taken worst first, at most one per vertex neighbourhood per round,
 //! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
-//! (no slivers from insertion order). When no triangle is bad, every kept triangle is also
-//! measured at its edges' quarter points, and refinement resumes where that finds more error.
-//! Boundary edges are not split here: they were flattened to the target beforehand (bisected at
-//! the curve's `C(t_mid)`), with the same edge criterion this measure applies.
+//! (no slivers from insertion order).
+//!
+//! Phases: (1) the tolerance with that cheap measure; (2) the shape test ([`quality`]): kept
+//! triangles below [`TessellateOptions::min_angle`] get off-centres, within its limits; (3) every
+//! kept triangle is also measured at its edges' quarter points, and refinement (tolerance and
+//! shape) resumes where that finds more.
+//!
+//! Boundary edges: the loops and range sides were flattened to the target beforehand (bisected
+//! at the curve's `C(t_mid)`, with the same edge criterion this measure applies), so they rarely
+//! need more. When a constraint edge is itself over the target (its midpoint or quarter points;
+//! for loop edges the pre-pass did not guarantee, also the distance of `S(C(t))` from the chord)
+//! or is too long, or a shape point would encroach it, it is split
+//! ([`boundary`]): a loop edge at `C(t_mid)` of the curve interval it came from, the same point
+//! inserted into the [`TrimRegion`]'s loop so the region keeps matching the mesh boundary; a
+//! straight edge (range side, crease) at its uv midpoint.
 
 use std::collections::HashMap;
 
@@ -26,17 +37,51 @@ use crate::mesh::Mesh;
 use crate::model::{Patch, Surface};
 use crate::trim::{criteria_for, flatten_segment, surface_point, TrimRegion};
 
+mod boundary;
+mod quality;
+#[cfg(test)]
+mod tests;
+
 /// Upper bound on refinement rounds (each round inserts points into every bad neighbourhood).
 const MAX_ROUNDS: usize = 400;
+
+/// What to do with a bad triangle.
+#[derive(Clone, Copy, Debug)]
+enum Insert {
+    /// Insert a point at this uv (inside the triangle or on one of its interior edges).
+    At(DVec2),
+    /// Split the constraint edge between these vertices (on its trim curve for a loop edge).
+    Split(u32, u32),
+    /// Improve the triangle's shape (an off-centre, see [`quality`]).
+    Shape,
+}
 
 #[derive(Clone, Copy)]
 struct Measure {
     err: f64,
-    /// uv where to insert a point if the triangle is bad.
-    insert: Option<DVec2>,
+    /// What to insert if the triangle is bad.
+    insert: Option<Insert>,
     bad: bool,
+    /// Order of treatment (worst first): the error for triangles over the tolerance, below any
+    /// of those for triangles refined for their shape.
+    prio: f64,
     /// Whether the edge quarter points are included.
     full: bool,
+    /// Whether the shape test was applied.
+    shaped: bool,
+}
+
+/// Counters of what refinement did (for the tests and the profiling example).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct RefineStats {
+    /// Constraint edges split (on their curve, or at the midpoint of a straight one).
+    pub splits: usize,
+    /// Splits not taken (the curve point lay beyond the faces beside the edge).
+    pub split_refused: usize,
+    /// Points inserted for the triangles' shape.
+    pub shape_points: usize,
+    /// Whether the shape budget ran out.
+    pub shape_budget_spent: bool,
 }
 
 pub(super) fn run(patch: &Patch, tol: f64, opts: &TessellateOptions) -> Result<Mesh, TessellateError> {
@@ -48,11 +93,24 @@ pub(super) fn run_with_region(
     tol: f64,
     opts: &TessellateOptions,
 ) -> Result<(Mesh, TrimRegion), TessellateError> {
+    run_inner(patch, tol, opts, 1.0).map(|(m, r, _)| (m, r))
+}
+
+/// [`run_with_region`] with the boundary pre-pass flattened to `pre_pass` times the refinement
+/// target (1 in use; tests flatten coarsely to exercise the boundary splits of refinement), and
+/// what refinement did.
+pub(crate) fn run_inner(
+    patch: &Patch,
+    tol: f64,
+    opts: &TessellateOptions,
+    pre_pass: f64,
+) -> Result<(Mesh, TrimRegion, RefineStats), TessellateError> {
     let surface = patch.surface();
     let target = tol * TessellateOptions::SAFETY;
     let max_edge = opts.max_edge.unwrap_or(f64::INFINITY);
     // Boundaries are flattened to the refinement target itself.
-    let crit = criteria_for(surface, target, opts.max_edge);
+    let crit = criteria_for(surface, target * pre_pass, opts.max_edge.map(|l| l * pre_pass));
+    let tol_uv = criteria_for(surface, target, None).tol_uv;
     let too_many = |needed: usize| TessellateError::TooManyTriangles { limit: opts.max_triangles, needed };
 
     let mut budget = opts.max_triangles.max(16);
@@ -104,9 +162,14 @@ pub(super) fn run_with_region(
         .map_err(|n| too_many(n.saturating_mul(2)))?;
     let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;
 
-    let mut r = Refiner::new(surface, t, &region, target, max_edge, opts.max_triangles);
+    let min_angle = opts.min_angle.clamp(0.0, quality::MAX_MIN_ANGLE).to_radians();
+    let mut r = Refiner::new(patch, t, region, target, max_edge, opts.max_triangles);
+    r.trim_checked = pre_pass <= 1.0;
+    r.tol_uv = tol_uv;
+    r.min_angle = min_angle;
     r.run()?;
-    let (t, kept, max_dev) = (r.t, r.kept, r.max_dev);
+    r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
+    let (t, kept, max_dev, region, stats) = (r.t, r.kept, r.max_dev, r.region, r.stats);
     let p3 = r.p3;
     // Extract the mesh.
     let mut remap = vec![u32::MAX; p3.len()];
@@ -126,7 +189,7 @@ pub(super) fn run_with_region(
             mesh.indices.push(remap[v]);
         }
     }
-    Ok((mesh, region))
+    Ok((mesh, region, stats))
 }
 
 /// A fast hasher for small integer keys (FNV-1a over the key's bytes would do; this is the
@@ -183,8 +246,10 @@ fn edge_key(a: u32, b: u32) -> u64 {
 /// and the measures cached per edge and per triangle (a triangle's error depends only on its
 /// vertices, so a cached measure stays right while the triangle exists).
 struct Refiner<'a> {
+    patch: &'a Patch,
     surface: &'a Surface,
-    region: &'a TrimRegion,
+    /// The kept region; refinement inserts the points of boundary splits into its loops.
+    region: TrimRegion,
     t: TrimCdt,
     p3: Vec<DVec3>,
     kept_face: Vec<bool>,
@@ -198,15 +263,27 @@ struct Refiner<'a> {
     max_triangles: usize,
     /// Whether measures include the edge quarter points.
     full: bool,
+    /// Whether measures include the shape test, and its smallest angle (radians; 0: none).
+    shaped: bool,
+    min_angle: f64,
+    /// How many more points the shape test may add.
+    shape_budget: usize,
+    /// Loop edges by their end points (built on the first boundary split).
+    loop_edges: Option<HashMap<boundary::UvKey, boundary::LoopEdge, BuildFast>>,
+    /// Whether the loops were flattened to the target (so their trim criteria hold).
+    trim_checked: bool,
+    /// The uv tolerance of the trim criteria (parameter units).
+    tol_uv: f64,
+    stats: RefineStats,
     kept: Vec<[u32; 3]>,
     max_dev: f64,
 }
 
 impl<'a> Refiner<'a> {
     fn new(
-        surface: &'a Surface,
+        patch: &'a Patch,
         t: TrimCdt,
-        region: &'a TrimRegion,
+        region: TrimRegion,
         target: f64,
         max_edge: f64,
         max_triangles: usize,
@@ -216,9 +293,10 @@ impl<'a> Refiner<'a> {
         // edges between them), and a Delaunay insertion only re-triangulates faces connected to
         // the containing face across non-constraint edges, which lie on the same side of every
         // loop: the new faces are kept too.
-        let kept_face = t.classify(region).iter().map(|k| *k == Some(true)).collect();
+        let kept_face = t.classify(&region).iter().map(|k| *k == Some(true)).collect();
         let mut r = Refiner {
-            surface,
+            patch,
+            surface: patch.surface(),
             region,
             t,
             p3: Vec::with_capacity(2 * n),
@@ -230,6 +308,13 @@ impl<'a> Refiner<'a> {
             max_edge,
             max_triangles,
             full: false,
+            shaped: false,
+            min_angle: 0.0,
+            shape_budget: 0,
+            loop_edges: None,
+            trim_checked: true,
+            tol_uv: 0.0,
+            stats: RefineStats::default(),
             kept: Vec::new(),
             max_dev: 0.0,
         };
@@ -249,38 +334,42 @@ impl<'a> Refiner<'a> {
         TessellateError::TooManyTriangles { limit: self.max_triangles, needed }
     }
 
-    /// Measures every kept face; returns the bad ones (error, vertices, where to insert) and
+    /// Measures every kept face; returns the bad ones (priority, vertices, what to insert) and
     /// the number of kept faces.
-    fn measure_all(&mut self) -> (Vec<(f64, [u32; 3], DVec2)>, usize) {
+    fn measure_all(&mut self) -> (Vec<(f64, [u32; 3], Insert)>, usize) {
         let faces: Vec<_> = self.t.cdt.inner_faces().filter(|f| self.kept_face[f.fix().index()]).map(|f| f.fix()).collect();
         let mut bad = Vec::new();
         for &f in &faces {
             let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
             let m = self.measured(tri, con);
-            if let (true, Some(uv)) = (m.bad, m.insert) {
-                bad.push((m.err, tri, uv));
+            if let (true, Some(ins)) = (m.bad, m.insert) {
+                bad.push((m.prio, tri, ins));
             }
         }
         (bad, faces.len())
     }
 
     /// Refines until every kept triangle passes the cheap measure (edge midpoints, centroid,
-    /// quadratic model), then checks the final triangles at their edge quarter points too and
-    /// refines again where that finds more error.
+    /// quadratic model), then for the triangles' shape (when asked), then checks the final
+    /// triangles at their edge quarter points too and refines again where that finds more error
+    /// (or a new bad shape).
     fn run(&mut self) -> Result<(), TessellateError> {
         let (mut bad, mut kept_count) = self.measure_all();
         if kept_count > self.max_triangles {
             return Err(self.too_many(kept_count));
         }
-        // The tolerance, then the full check (and the tolerance again where it finds more error).
-        loop {
-            kept_count = self.rounds(bad, kept_count)?;
-            if self.full {
-                break;
-            }
-            self.full = true;
+        kept_count = self.rounds(bad, kept_count)?;
+        if self.min_angle > 0.0 {
+            // Its own pass: folding it into the full check below saves a pass (~2% of W3's
+            // instructions) but leaves worse slivers (bilinear: 3.6 instead of 11.8 degrees).
+            self.shaped = true;
+            self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
             bad = self.measure_all().0;
+            kept_count = self.rounds(bad, kept_count)?;
         }
+        self.full = true;
+        bad = self.measure_all().0;
+        self.rounds(bad, kept_count)?;
         // The kept triangles and their measured maximum (cached, full measures).
         let faces: Vec<_> = self.t.cdt.inner_faces().filter(|f| self.kept_face[f.fix().index()]).map(|f| f.fix()).collect();
         for f in faces {
@@ -294,10 +383,10 @@ impl<'a> Refiner<'a> {
 
     /// Greedy refinement rounds: proposals are taken worst first, at most one per vertex
     /// neighbourhood per round, and inserted into the CDT. Returns the kept-face estimate.
-    fn rounds(&mut self, mut bad: Vec<(f64, [u32; 3], DVec2)>, mut kept_count: usize) -> Result<usize, TessellateError> {
+    fn rounds(&mut self, mut bad: Vec<(f64, [u32; 3], Insert)>, mut kept_count: usize) -> Result<usize, TessellateError> {
         let mut locked: Vec<u32> = vec![u32::MAX; self.p3.len()];
         let mut next_bad = Vec::new();
-        let mut accepted: Vec<DVec2> = Vec::new();
+        let mut accepted: Vec<([u32; 3], Insert)> = Vec::new();
         let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::default();
         for round in 0..MAX_ROUNDS as u32 {
             if bad.is_empty() {
@@ -306,26 +395,38 @@ impl<'a> Refiner<'a> {
             bad.sort_by(|a, b| b.0.total_cmp(&a.0));
             accepted.clear();
             next_bad.clear();
-            for &(err, tri, uv) in &bad {
+            for &(prio, tri, ins) in &bad {
                 if !face_exists(&self.t, tri) {
                     continue;
                 }
                 if tri.iter().any(|&v| locked[v as usize] == round) {
-                    next_bad.push((err, tri, uv));
+                    next_bad.push((prio, tri, ins));
                     continue;
                 }
                 for &v in &tri {
                     locked[v as usize] = round;
                 }
-                accepted.push(uv);
+                accepted.push((tri, ins));
             }
             let needed = kept_count.saturating_add(2 * accepted.len());
             if needed > self.max_triangles {
                 return Err(self.too_many(needed));
             }
             seen_round.clear();
-            for &uv in &accepted {
-                if self.insert_and_measure(uv, &mut seen_round, &mut next_bad) {
+            for &(tri, ins) in &accepted {
+                let added = match ins {
+                    Insert::At(uv) => self.insert_and_measure(uv, &mut seen_round, &mut next_bad),
+                    Insert::Split(a, b) => {
+                        self.split_edge(a, b, &mut seen_round, &mut next_bad) || {
+                            // Not splittable: the centroid instead.
+                            let c = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
+                            face_exists(&self.t, tri)
+                                && self.insert_and_measure((c[0] + c[1] + c[2]) / 3.0, &mut seen_round, &mut next_bad)
+                        }
+                    }
+                    Insert::Shape => self.improve_shape(tri, &mut seen_round, &mut next_bad),
+                };
+                if added {
                     kept_count += 2;
                     locked.resize(self.p3.len(), u32::MAX);
                 }
@@ -342,7 +443,7 @@ impl<'a> Refiner<'a> {
         &mut self,
         uv: DVec2,
         seen: &mut HashMap<[u32; 3], (), BuildFast>,
-        bad: &mut Vec<(f64, [u32; 3], DVec2)>,
+        bad: &mut Vec<(f64, [u32; 3], Insert)>,
     ) -> bool {
         let before = self.t.cdt.num_vertices();
         let Some(h) = self.t.insert(uv) else { return false };
@@ -352,50 +453,80 @@ impl<'a> Refiner<'a> {
         self.fill_points();
         self.kept_face.resize(self.t.cdt.num_all_faces(), false);
         let v = self.t.cdt.vertex(h);
-        let on_constraint = v.out_edges().any(|e| e.is_constraint_edge());
-        let faces: Vec<_> = v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
-        for f in faces {
+        if v.out_edges().any(|e| e.is_constraint_edge()) {
             // A point landing exactly on a constraint (a degenerate sliver's centroid) splits
             // faces on both sides: classify those.
-            let kept = !on_constraint || {
-                let [a, b, c] = self.t.cdt.face(f).vertices().map(|v| v.data().uv);
-                self.region.contains((a + b + c) / 3.0)
-            };
-            self.kept_face[f.index()] = kept;
-            if !kept {
-                continue;
-            }
-            let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
-            if seen.insert(tri, ()).is_some() {
-                continue;
-            }
-            let m = self.measured(tri, con);
-            if let (true, Some(uv)) = (m.bad, m.insert) {
-                bad.push((m.err, tri, uv));
-            }
+            self.label_fan_and_measure(h, seen, bad);
+            return true;
+        }
+        let faces: Vec<_> = v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
+        for f in faces {
+            self.kept_face[f.index()] = true;
+            self.measure_new(f, seen, bad);
         }
         true
     }
 
+    /// Classifies every face around `h` with the region and measures the kept ones.
+    fn label_fan_and_measure(
+        &mut self,
+        h: FixedVertexHandle,
+        seen: &mut HashMap<[u32; 3], (), BuildFast>,
+        bad: &mut Vec<(f64, [u32; 3], Insert)>,
+    ) {
+        let faces: Vec<_> = self.t.cdt.vertex(h).out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
+        for f in faces {
+            let [a, b, c] = self.t.cdt.face(f).vertices().map(|v| v.data().uv);
+            let kept = self.region.contains((a + b + c) / 3.0);
+            self.kept_face[f.index()] = kept;
+            if kept {
+                self.measure_new(f, seen, bad);
+            }
+        }
+    }
+
+    /// Measures a new kept face once per `seen`, appending it to `bad` if it is bad.
+    fn measure_new(
+        &mut self,
+        f: spade::handles::FixedFaceHandle<InnerTag>,
+        seen: &mut HashMap<[u32; 3], (), BuildFast>,
+        bad: &mut Vec<(f64, [u32; 3], Insert)>,
+    ) {
+        let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
+        if seen.insert(tri, ()).is_some() {
+            return;
+        }
+        let m = self.measured(tri, con);
+        if let (true, Some(ins)) = (m.bad, m.insert) {
+            bad.push((m.prio, tri, ins));
+        }
+    }
+
     /// The cached measure of a triangle (measured on first sight; extended by the quarter
-    /// points once `full` is set).
+    /// points once `full` is set, and by the shape test once `shaped` is).
     fn measured(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
         // Rotate so the key is unique per triangle but keeps the CCW order.
         let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
         let key = [tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]];
-        let m = match self.tris.get(&key) {
-            Some(m) if m.full || !self.full => return *m,
+        let mut m = match self.tris.get(&key) {
+            Some(m) if (m.full || !self.full) && (m.shaped || !self.shaped) => return *m,
             Some(m) => *m,
             None => self.measure(tri, con),
         };
-        let m = if self.full { self.extend(m, tri, con) } else { m };
+        if self.full && !m.full {
+            m = self.extend(m, tri, con);
+        }
+        if self.shaped && !m.shaped {
+            m = self.shape_test(m, tri);
+        }
         self.tris.insert(key, m);
         m
     }
 
     /// Measures one triangle (vertex indices in CCW order, constraint flags of its edges
     /// `v0v1, v1v2, v2v0`): 3D error at its edge midpoints (cached per edge) and centroid, plus
-    /// the quadratic model the edge midpoints determine at three interior points.
+    /// the quadratic model the edge midpoints determine at three interior points; for loop
+    /// edges whose trim criteria the pre-pass did not guarantee, their trim error too.
     fn measure(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
         let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
         let pl = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).position());
@@ -404,6 +535,8 @@ impl<'a> Refiner<'a> {
         let mut e = [DVec3::ZERO; 3];
         // (error length, uv) of the worst edge midpoint on a non-constraint edge.
         let mut worst_edge = (0.0f64, DVec2::ZERO);
+        // (error, edge) of the worst constraint edge.
+        let mut worst_con = (0.0f64, 0usize);
         let mut err = 0.0f64;
         for k in 0..3 {
             let j = (k + 1) % 3;
@@ -412,11 +545,16 @@ impl<'a> Refiner<'a> {
                 .mid
                 .entry(edge_key(tri[k], tri[j]))
                 .or_insert_with(|| surface_point(surface, uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
-            let l = e[k].length();
-            err = err.max(l);
-            if !con[k] && l > worst_edge.0 {
+            let mut l = e[k].length();
+            if con[k] {
+                l = l.max(self.trim_error(tri[k], tri[j], false));
+                if l > worst_con.0 {
+                    worst_con = (l, k);
+                }
+            } else if l > worst_edge.0 {
                 worst_edge = (l, uv[k].lerp(uv[j], 0.5));
             }
+            err = err.max(l);
         }
         let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
         let ec = (surface_point(self.surface, cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
@@ -427,31 +565,34 @@ impl<'a> Refiner<'a> {
         for (a, b, c) in [(0.5, 0.25, 0.25), (0.25, 0.5, 0.25), (0.25, 0.25, 0.5)] {
             err = err.max(model(a, b, c).length());
         }
-        let mut longest = (0.0f64, None);
-        let mut too_long = false;
+        let mut longest = (0.0f64, 0usize);
         for k in 0..3 {
             let l = p[k].distance(p[(k + 1) % 3]);
-            too_long |= l > self.max_edge;
-            if !con[k] && l > longest.0 {
-                longest = (l, Some(k));
+            if l > longest.0 {
+                longest = (l, k);
             }
         }
+        let too_long = longest.0 > self.max_edge;
         let bad = err > self.target || too_long;
+        let m = |insert| Measure { err, insert, bad, prio: err, full: false, shaped: false };
         if !bad || !(area2 > 1e-14) {
-            return Measure { err, insert: None, bad, full: false };
+            return m(None);
         }
-        // Where to insert: the worst interior edge midpoint, or the centroid.
-        let mut at = if worst_edge.0 > ec { worst_edge.1 } else { cuv };
+        let split = |k: usize| Insert::Split(tri[k], tri[(k + 1) % 3]);
+        // Where to insert: a constraint edge over the target is split (on its curve); else the
+        // worst interior edge midpoint, or the centroid.
+        if worst_con.0 > self.target {
+            return m(Some(split(worst_con.1)));
+        }
         if too_long && err <= self.target {
-            at = match longest {
-                (_, Some(k)) => 0.5 * (uv[k] + uv[(k + 1) % 3]),
-                _ => cuv,
-            };
+            let k = longest.1;
+            return m(Some(if con[k] { split(k) } else { Insert::At(0.5 * (uv[k] + uv[(k + 1) % 3])) }));
         }
-        Measure { err, insert: Some(at), bad, full: false }
+        m(Some(Insert::At(if worst_edge.0 > ec { worst_edge.1 } else { cuv })))
     }
 
-    /// Adds the error at the quarter points of the triangle's edges (cached per edge) to `m`.
+    /// Adds the error at the quarter points of the triangle's edges (cached per edge; for loop
+    /// edges the refiner measures, their trim error there too) to `m`.
     fn extend(&mut self, mut m: Measure, tri: [u32; 3], con: [bool; 3]) -> Measure {
         let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
         let p = tri.map(|v| self.p3[v as usize]);
@@ -464,23 +605,22 @@ impl<'a> Refiner<'a> {
             let q = *self.quarter.entry(edge_key(tri[k], tri[j])).or_insert_with(|| {
                 [0.25, 0.75].map(|s| (surface_point(surface, uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
             });
+            let trim = if con[k] { self.trim_error(tri[k], tri[j], true) } else { 0.0 };
             for (i, s) in [0.25, 0.75].into_iter().enumerate() {
-                if q[i] > worst.0 {
-                    worst = (q[i], (!con[k]).then(|| uv[a].lerp(uv[b], s)));
+                let l = q[i].max(trim);
+                if l > worst.0 {
+                    let at = if con[k] { Insert::Split(tri[k], tri[j]) } else { Insert::At(uv[a].lerp(uv[b], s)) };
+                    worst = (l, Some(at));
                 }
             }
         }
         m.full = true;
         if worst.0 > m.err {
             m.err = worst.0;
+            m.prio = m.err;
             if m.err > self.target {
                 m.bad = true;
-                if worst.1.is_some() {
-                    m.insert = worst.1;
-                } else if m.insert.is_none() {
-                    let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
-                    m.insert = Some(cuv);
-                }
+                m.insert = worst.1;
             }
         }
         m

@@ -34,7 +34,7 @@ use std::sync::OnceLock;
 use glam::{DVec2, DVec3};
 
 pub(crate) use flatten::{
-    dist_to_segment2, flatten_segment, surface_point, FlattenCriteria, FlatPoint,
+    dist_to_segment2, dist_to_segment3, flatten_segment, surface_point, FlattenCriteria, FlatPoint,
 };
 
 use crate::error::{ValidationError, ValidationErrorKind, Warning, WarningKind};

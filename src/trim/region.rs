@@ -207,3 +207,35 @@ impl TrimRegion {
         }
     }
 }
+
+impl TrimRegion {
+    /// Inserts the point `uv` (on curve `param`, surface point `p3`) into loop `lp`'s polyline
+    /// between its consecutive points `a` and `b` (in the loop's direction), as refinement does
+    /// when it splits a boundary edge on its trim curve, so the region keeps matching the mesh
+    /// boundary. Returns `false` (and changes nothing) when `a b` is not a segment of that loop.
+    ///
+    /// The caller guarantees that the new segments `a uv`, `uv b` cross no other loop, so depths
+    /// and meeting pairs stay right.
+    pub(crate) fn insert_loop_point(
+        &mut self,
+        lp: usize,
+        a: DVec2,
+        b: DVec2,
+        uv: DVec2,
+        param: super::CurveParam,
+        p3: glam::DVec3,
+    ) -> bool {
+        let Some(l) = self.loops.get_mut(lp) else { return false };
+        let n = l.points.len();
+        let Some(k) = (0..n).find(|&k| l.points[k] == a && l.points[(k + 1) % n] == b) else {
+            return false;
+        };
+        l.points.insert(k + 1, uv);
+        l.params.insert(k + 1, param);
+        l.positions.insert(k + 1, p3);
+        l.min = l.min.min(uv);
+        l.max = l.max.max(uv);
+        l.bands = Bands::new(&l.points, l.min, l.max);
+        true
+    }
+}

@@ -1,0 +1,167 @@
+//! Shape refinement: no needle or cap slivers where a few more points fix them.
+//!
+//! After the tolerance is met, a kept triangle whose smallest **3D** angle is below
+//! [`TessellateOptions::min_angle`](crate::TessellateOptions::min_angle) gets a point at its
+//! off-centre (Üngör): on the bisector of its shortest edge, at the distance where that edge
+//! would see the bound, or its circumcentre when that is closer; computed in the CDT's scaled
+//! plane, where insertion keeps the triangulation Delaunay. As in Ruppert's algorithm, a point
+//! that would land across a constraint, or inside the diametral circle of a constraint edge of
+//! the face it lands in, splits that constraint edge instead (on its trim curve, see
+//! [`boundary`](super::boundary)); boundary edges are never split anywhere else.
+//!
+//! What is left alone, so the tolerance keeps deciding the count:
+//! - triangles whose longest 3D edge is below [`MIN_SIZE`] times the tolerance (already tiny;
+//!   refining them would only chase small input angles between constraints);
+//! - triangles whose error is above [`ANISOTROPIC`] of the target: long thin triangles that the
+//!   tolerance shaped (the strips along a cylinder's straight direction are right: making them
+//!   round would multiply the count);
+//! - anything beyond a budget of [`SHAPE_BUDGET`] times the triangles the tolerance needed.
+
+use std::collections::HashMap;
+
+use glam::DVec2;
+use spade::handles::FixedVertexHandle;
+use spade::{PositionInTriangulation, Point2, Triangulation};
+
+use super::{BuildFast, Insert, Measure, Refiner};
+
+/// Largest accepted `min_angle` (degrees): above ~30 degrees Delaunay refinement need not
+/// terminate.
+pub(crate) const MAX_MIN_ANGLE: f64 = 30.0;
+/// Triangles whose longest 3D edge is shorter than this multiple of the target are left alone.
+pub(super) const MIN_SIZE: f64 = 4.0;
+/// Triangles whose error exceeds this fraction of the target are shaped by the tolerance.
+pub(super) const ANISOTROPIC: f64 = 0.5;
+/// Shape points allowed, as a fraction of the kept triangles after the tolerance pass.
+pub(super) const SHAPE_BUDGET: f64 = 0.5;
+
+/// The smallest angle (radians) of the 3D triangle `p`.
+pub(super) fn smallest_angle(p: [glam::DVec3; 3]) -> f64 {
+    let mut m = std::f64::consts::PI;
+    for k in 0..3 {
+        let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+        m = m.min(a.cross(b).length().atan2(a.dot(b)));
+    }
+    m
+}
+
+fn circumcentre(a: DVec2, b: DVec2, c: DVec2) -> DVec2 {
+    let (b, c) = (b - a, c - a);
+    let d = 2.0 * b.perp_dot(c);
+    let (b2, c2) = (b.length_squared(), c.length_squared());
+    a + DVec2::new(c.y * b2 - b.y * c2, b.x * c2 - c.x * b2) / d
+}
+
+impl Refiner<'_> {
+    /// Applies the shape test to a triangle that meets the tolerance (see the module docs).
+    pub(super) fn shape_test(&mut self, mut m: Measure, tri: [u32; 3]) -> Measure {
+        m.shaped = true;
+        if m.bad || self.min_angle <= 0.0 || m.err > ANISOTROPIC * self.target {
+            return m;
+        }
+        let p = tri.map(|v| self.p3[v as usize]);
+        let len = [0, 1, 2].map(|k| p[k].distance(p[(k + 1) % 3]));
+        let longest = len[0].max(len[1]).max(len[2]);
+        // Tiny, or with an edge collapsed to a point (at a pole the angles mean nothing).
+        if longest < MIN_SIZE * self.target || len[0].min(len[1]).min(len[2]) <= 1e-9 * self.target {
+            return m;
+        }
+        let a = smallest_angle(p);
+        if a >= self.min_angle {
+            return m;
+        }
+        m.bad = true;
+        m.insert = Some(Insert::Shape);
+        // Below every triangle over the tolerance; the worst shape first.
+        m.prio = -a;
+        m
+    }
+
+    /// Inserts the off-centre of `tri`, or splits the constraint edge it would encroach.
+    /// Returns whether a vertex was added.
+    pub(super) fn improve_shape(
+        &mut self,
+        tri: [u32; 3],
+        seen: &mut HashMap<[u32; 3], (), BuildFast>,
+        bad: &mut Vec<(f64, [u32; 3], Insert)>,
+    ) -> bool {
+        if self.shape_budget == 0 {
+            return false;
+        }
+        let h = tri.map(|v| FixedVertexHandle::from_index(v as usize));
+        let pl = h.map(|v| {
+            let p = self.t.cdt.vertex(v).position();
+            DVec2::new(p.x, p.y)
+        });
+        let k = (0..3).min_by(|&i, &j| {
+            let li = pl[i].distance_squared(pl[(i + 1) % 3]);
+            let lj = pl[j].distance_squared(pl[(j + 1) % 3]);
+            li.total_cmp(&lj)
+        });
+        let k = k.unwrap_or(0);
+        let (p, q, r) = (pl[k], pl[(k + 1) % 3], pl[(k + 2) % 3]);
+        let cc = circumcentre(p, q, r);
+        let mid = 0.5 * (p + q);
+        let d = cc - mid;
+        let dist = d.length();
+        let off = p.distance(q) / (2.0 * (0.5 * self.min_angle).tan());
+        let c = if off < dist { mid + d * (off / dist) } else { cc };
+        if !c.is_finite() {
+            return false;
+        }
+        let cen = (pl[0] + pl[1] + pl[2]) / 3.0;
+        let to_p = |v: DVec2| Point2::new(v.x, v.y);
+        // Across a constraint: split the first one crossed instead.
+        let crossed = self
+            .t
+            .cdt
+            .get_conflicting_edges_between_points(to_p(cen), to_p(c))
+            .next()
+            .map(|e| [e.from().fix().index() as u32, e.to().fix().index() as u32]);
+        let encroached = |t: &Self, f: [FixedVertexHandle; 3]| -> Option<[u32; 2]> {
+            for i in 0..3 {
+                let (a, b) = (f[i], f[(i + 1) % 3]);
+                let e = t.t.cdt.get_edge_from_neighbors(a, b)?;
+                if !e.is_constraint_edge() {
+                    continue;
+                }
+                let (pa, pb) = (e.from().position(), e.to().position());
+                let (pa, pb) = (DVec2::new(pa.x, pa.y), DVec2::new(pb.x, pb.y));
+                if c.distance(0.5 * (pa + pb)) < 0.5 * pa.distance(pb) {
+                    return Some([a.index() as u32, b.index() as u32]);
+                }
+            }
+            None
+        };
+        let target = match crossed {
+            Some(e) => Some(e),
+            None => match self.t.cdt.locate(to_p(c)) {
+                PositionInTriangulation::OnFace(f) => {
+                    if !self.kept_face[f.index()] {
+                        return false;
+                    }
+                    let fv = self.t.cdt.face(f).vertices().map(|v| v.fix());
+                    encroached(self, fv).or_else(|| encroached(self, h))
+                }
+                PositionInTriangulation::OnEdge(e) => {
+                    let e = self.t.cdt.directed_edge(e);
+                    if e.is_constraint_edge() {
+                        Some([e.from().fix().index() as u32, e.to().fix().index() as u32])
+                    } else {
+                        encroached(self, h)
+                    }
+                }
+                _ => return false,
+            },
+        };
+        let added = match target {
+            Some([a, b]) => self.split_edge(a, b, seen, bad),
+            None => self.insert_and_measure(self.t.scaling.to_uv(to_p(c)), seen, bad),
+        };
+        if added {
+            self.shape_budget -= 1;
+            self.stats.shape_points += 1;
+        }
+        added
+    }
+}

@@ -1,0 +1,195 @@
+//! Boundary splits on the trim curve (with a deliberately coarse boundary pre-pass) and the
+//! smallest-angle bound, checked against independent samples.
+
+use glam::{DVec2, DVec3};
+
+use super::quality::{smallest_angle, MIN_SIZE};
+use super::{run_inner, RefineStats};
+use crate::mesh::Mesh;
+use crate::model::Patch;
+use crate::tessellate::{default_tolerance, TessellateOptions};
+use crate::trim::{dist_to_segment3, TrimRegion};
+
+fn example(name: &str) -> Patch {
+    let path = format!("{}/examples/patches/{name}", env!("CARGO_MANIFEST_DIR"));
+    Patch::from_json(&std::fs::read_to_string(path).expect("example")).expect("valid example")
+}
+
+/// A circle hole (exact rational quadratic, radius 0.3) in the flat unit square.
+fn flat_with_hole() -> Patch {
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let pts = [(1., 0.), (1., 1.), (0., 1.), (-1., 1.), (-1., 0.), (-1., -1.), (0., -1.), (1., -1.), (1., 0.)];
+    let w = [1.0, h, 1.0, h, 1.0, h, 1.0, h, 1.0];
+    let u: Vec<f64> = pts.iter().zip(w).map(|(p, w)| (0.5 + 0.3 * p.0) * w).collect();
+    let v: Vec<f64> = pts.iter().zip(w).map(|(p, w)| (0.5 + 0.3 * p.1) * w).collect();
+    let json = serde_json::json!({
+        "nu": 2, "nv": 2, "uorder": 2, "vorder": 2, "uknot": [0,0,1,1], "vknot": [0,0,1,1],
+        "P": [0,0,0, 1,0,0, 0,1,0, 1,1,0],
+        "trimcurves.nloops": 1, "trimcurves.ncurves": [1], "trimcurves.sense": [1],
+        "trimcurves.n": [9], "trimcurves.order": [3], "trimcurves.min": [0], "trimcurves.max": [1],
+        "trimcurves.knot": [0,0,0,0.25,0.25,0.5,0.5,0.75,0.75,1,1,1],
+        "trimcurves.u": u, "trimcurves.v": v, "trimcurves.w": w,
+    });
+    Patch::from_value(&json).expect("valid")
+}
+
+/// Largest `|lerp(P) - S(lerp(uv))|` of one triangle over a barycentric grid of 8 steps.
+fn triangle_deviation(patch: &Patch, mesh: &Mesh, k: usize) -> f64 {
+    let s = patch.surface();
+    let t = mesh.triangle(k);
+    let p = t.map(|i| DVec3::from(mesh.positions[i as usize]));
+    let uv = t.map(|i| DVec2::from(mesh.uvs[i as usize]));
+    let n = 8;
+    let mut worst = 0.0f64;
+    for i in 0..=n {
+        for j in 0..=(n - i) {
+            let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
+            let c = 1.0 - a - b;
+            let q = uv[0] * a + uv[1] * b + uv[2] * c;
+            let sp = s.evaluate(q.x, q.y).expect("inside the range").point;
+            worst = worst.max(sp.distance(p[0] * a + p[1] * b + p[2] * c));
+        }
+    }
+    worst
+}
+
+/// The largest distance of `S(C(t))` from the region's 3D boundary chords, sampled at 16
+/// parameters per segment.
+fn trim_gap(patch: &Patch, region: &TrimRegion) -> f64 {
+    let s = patch.surface();
+    let mut worst = 0.0f64;
+    for l in region.loops() {
+        let curves = patch.loops()[l.index].curves();
+        let n = l.points.len();
+        for k in 0..n {
+            let c = &curves[l.params[k].curve];
+            let next = (k + 1) % n;
+            let t1 = if next != 0 && l.params[next].curve == l.params[k].curve { l.params[next].t } else { c.range().max };
+            let (a, b) = (l.points[k], l.points[next]);
+            let (pa, pb) = (s.point_unchecked(a.x, a.y), s.point_unchecked(b.x, b.y));
+            for i in 1..16 {
+                let t = l.params[k].t + (t1 - l.params[k].t) * i as f64 / 16.0;
+                let q = c.point(t);
+                worst = worst.max(dist_to_segment3(s.point_unchecked(q.x, q.y), pa, pb));
+            }
+        }
+    }
+    worst
+}
+
+/// Meshes with the boundary pre-pass `coarse` times the target and checks the result.
+fn coarse(patch: &Patch, coarse: f64) -> (Mesh, TrimRegion, RefineStats, f64) {
+    let t = default_tolerance(patch.surface());
+    let (mesh, region, stats) = run_inner(patch, t, &TessellateOptions::DEFAULT, coarse).expect("meshes");
+    assert!(mesh.check().is_empty(), "{:?}", mesh.check());
+    for k in 0..mesh.triangle_count() {
+        let d = triangle_deviation(patch, &mesh, k);
+        assert!(d <= t, "triangle {k}: deviation {d:e} > {t:e}");
+    }
+    // Every loop point lies on its curve, and every boundary vertex of the mesh is a loop point
+    // or lies on a range side.
+    let s = patch.surface();
+    let size = {
+        let (lo, hi) = s.control_bounds();
+        lo.distance(hi)
+    };
+    let mut on_loops = std::collections::HashSet::new();
+    for l in region.loops() {
+        let curves = patch.loops()[l.index].curves();
+        for (p, pr) in l.points.iter().zip(&l.params) {
+            let c = curves[pr.curve].point(pr.t);
+            assert!(s.point_unchecked(c.x, c.y).distance(s.point_unchecked(p.x, p.y)) <= 1e-12 * size);
+            on_loops.insert([p.x.to_bits(), p.y.to_bits()]);
+        }
+    }
+    let mut uses = std::collections::HashMap::new();
+    for k in 0..mesh.triangle_count() {
+        let t = mesh.triangle(k);
+        for i in 0..3 {
+            let (a, b) = (t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3]));
+            *uses.entry((a, b)).or_insert(0) += 1;
+        }
+    }
+    let (ur, vr) = (s.u_range(), s.v_range());
+    for ((a, b), n) in uses {
+        if n == 1 {
+            for v in [a, b] {
+                let uv = mesh.uvs[v as usize];
+                let side = uv[0] == ur.min || uv[0] == ur.max || uv[1] == vr.min || uv[1] == vr.max;
+                assert!(side || on_loops.contains(&[uv[0].to_bits(), uv[1].to_bits()]), "boundary vertex {uv:?} off the trim");
+            }
+        }
+    }
+    // No triangle centroid in a removed region.
+    for k in 0..mesh.triangle_count() {
+        let c = mesh.triangle(k).map(|i| DVec2::from(mesh.uvs[i as usize]));
+        assert!(region.contains((c[0] + c[1] + c[2]) / 3.0));
+    }
+    (mesh, region, stats, t)
+}
+
+#[test]
+fn boundary_edges_are_split_on_their_trim_curve() {
+    for (patch, name) in [(example("w3-trimmed-8x8.json"), "W3"), (flat_with_hole(), "flat hole")] {
+        let t = default_tolerance(patch.surface());
+        let factor = 40.0;
+        // The coarse pre-pass alone leaves the boundary far from the trim...
+        let crit = crate::trim::criteria_for(patch.surface(), t * TessellateOptions::SAFETY * factor, None);
+        let before = TrimRegion::build(&patch, &crit, &mut crate::trim::MAX_FLAT_POINTS.clone());
+        let gap_before = trim_gap(&patch, &before);
+        assert!(gap_before > 3.0 * t, "{name}: coarse gap {gap_before:e}");
+        // ...refinement splits the boundary edges on the curve until it is within the tolerance.
+        let (_, region, stats, t) = coarse(&patch, factor);
+        let gap = trim_gap(&patch, &region);
+        assert!(stats.splits > 0, "{name}: {stats:?}");
+        assert!(gap <= t, "{name}: trim gap {gap:e} > {t:e} ({stats:?})");
+        assert!(region.loops()[0].points.len() > before.loops()[0].points.len());
+    }
+    // The hole's area converges to the circle's (uv, flat square): within the T band.
+    let patch = flat_with_hole();
+    let (mesh, ..) = coarse(&patch, 40.0);
+    let hole = 1.0 - mesh.uv_area();
+    let exact = std::f64::consts::PI * 0.09;
+    assert!((hole - exact).abs() <= 2.0 * std::f64::consts::PI * 0.3 * 1e-3 * 2f64.sqrt(), "hole {hole} vs {exact}");
+}
+
+#[test]
+fn smallest_angle_bound_holds_where_promised() {
+    // On every example patch: a triangle below the bound is tiny (longest 3D edge under
+    // MIN_SIZE targets), has an edge collapsed to a point, or is shaped by the tolerance (its
+    // independently sampled error is a good part of the target), unless the shape budget ran out.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    names.sort();
+    let bound = TessellateOptions::DEFAULT_MIN_ANGLE.to_radians();
+    let mut checked = 0;
+    for name in &names {
+        let patch = example(name);
+        let t = default_tolerance(patch.surface());
+        let target = t * TessellateOptions::SAFETY;
+        let (mesh, _, stats) = run_inner(&patch, t, &TessellateOptions::DEFAULT, 1.0).unwrap();
+        let off = run_inner(&patch, t, &TessellateOptions::DEFAULT.with_min_angle(0.0), 1.0).unwrap().0;
+        // The bound costs at most the shape budget (plus the tolerance's own follow-ups).
+        assert!(mesh.triangle_count() as f64 <= 1.7 * off.triangle_count() as f64 + 16.0, "{name}");
+        if stats.shape_budget_spent {
+            continue;
+        }
+        for k in 0..mesh.triangle_count() {
+            let p = mesh.triangle(k).map(|i| DVec3::from(mesh.positions[i as usize]));
+            if smallest_angle(p) >= bound {
+                continue;
+            }
+            let len = [0, 1, 2].map(|i| p[i].distance(p[(i + 1) % 3]));
+            let tiny = len[0].max(len[1]).max(len[2]) < MIN_SIZE * target;
+            let collapsed = len[0].min(len[1]).min(len[2]) <= 1e-9 * target;
+            let dev = triangle_deviation(&patch, &mesh, k);
+            assert!(tiny || collapsed || dev > 0.25 * target, "{name}: triangle {k} below the bound, deviation {:.2} T", dev / t);
+            checked += 1;
+        }
+    }
+    assert!(checked > 0);
+}
