@@ -185,5 +185,39 @@ pub(super) fn seeds(
             }
         }
     }
+    // A point inside each loop whose inside is removed (a hole): the CDT fans the hole from it
+    // instead of triangulating the loop's own points among themselves, which on a circle are all
+    // cocircular and send spade's exact incircle test down its slow adaptive path (~8% of a
+    // trimmed tessellation's time).
+    for lp in s.region.loops() {
+        if let Some(c) = hole_centre(s, &lp.points) {
+            if !near(c, CLEARANCE * loop_size(&lp.points, sc)) {
+                out.push(c);
+            }
+        }
+    }
     Ok(out)
+}
+
+/// The area centroid of a closed polyline, if it is a removed point of the range.
+fn hole_centre(s: &Seeding<'_>, points: &[DVec2]) -> Option<DVec2> {
+    let n = points.len();
+    if n < 4 {
+        return None;
+    }
+    let (mut a2, mut c) = (0.0, DVec2::ZERO);
+    for k in 0..n {
+        let (p, q) = (points[k], points[(k + 1) % n]);
+        let w = p.perp_dot(q);
+        a2 += w;
+        c += (p + q) * w;
+    }
+    let c = c / (3.0 * a2);
+    (a2 != 0.0 && c.is_finite() && s.region.in_range(c) && !s.region.contains(c)).then_some(c)
+}
+
+/// The smaller side of a polyline's bounding box in the scaled plane.
+fn loop_size(points: &[DVec2], sc: DVec2) -> f64 {
+    let (lo, hi) = points.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    ((hi - lo) * sc).min_element()
 }
