@@ -32,6 +32,7 @@ pub mod knots;
 pub mod limits;
 pub mod mesh;
 pub mod model;
+pub(crate) mod sampler;
 pub mod surface;
 pub mod tessellate;
 pub mod trim;

@@ -27,7 +27,6 @@
 
 pub(crate) mod cdt;
 mod refine;
-mod sampler;
 mod seed;
 
 use std::fmt;

@@ -31,7 +31,7 @@ use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
 use spade::{CdtEdge, Triangulation};
 
 use super::cdt::{scaling_for, CdtInput, TrimCdt, TrimVertex};
-use super::sampler::Sampler;
+use crate::sampler::Sampler;
 use super::seed::{seeds, Seeding};
 use super::{TessellateError, TessellateOptions};
 use crate::mesh::Mesh;
@@ -115,7 +115,9 @@ pub(crate) fn run_inner(
     let too_many = |needed: usize| TessellateError::TooManyTriangles { limit: opts.max_triangles, needed };
 
     let mut budget = opts.max_triangles.max(16);
-    let region = TrimRegion::build(patch, &crit, &mut budget);
+    // One power-basis conversion of the surface for flattening and the error measure.
+    let sampler = Sampler::new(surface, target);
+    let region = TrimRegion::build_with(patch, &sampler, &crit, &mut budget);
     if budget == 0 {
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
@@ -140,7 +142,7 @@ pub(crate) fn run_inner(
                 } else {
                     (DVec2::new(ur.min, ks[i]), DVec2::new(ur.max, ks[i]))
                 };
-                let line = flatten_segment(surface, a, b, &crit, &mut budget);
+                let line = flatten_segment(&sampler, a, b, &crit, &mut budget);
                 input.add_polyline(&line.iter().map(|p| p.uv).collect::<Vec<_>>());
             }
             i = j;
@@ -152,7 +154,7 @@ pub(crate) fn run_inner(
             if input.side_is_removed(k, &region) {
                 return vec![corners[k], corners[(k + 1) % 4]];
             }
-            let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
+            let side = flatten_segment(&sampler, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
             side.iter().map(|p| p.uv).collect()
         })
         .collect();
@@ -167,7 +169,7 @@ pub(crate) fn run_inner(
     let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;
 
     let min_angle = opts.min_angle.clamp(0.0, quality::MAX_MIN_ANGLE).to_radians();
-    let mut r = Refiner::new(patch, t, region, target, max_edge, opts.max_triangles);
+    let mut r = Refiner::new(patch, sampler, t, region, target, max_edge, opts.max_triangles);
     r.trim_checked = pre_pass <= 1.0;
     r.tol_uv = tol_uv;
     r.min_angle = min_angle;
@@ -296,8 +298,10 @@ struct Refiner<'a> {
 }
 
 impl<'a> Refiner<'a> {
+    #[allow(clippy::too_many_arguments)]
     fn new(
         patch: &'a Patch,
+        sampler: Sampler<'a>,
         t: TrimCdt,
         region: TrimRegion,
         target: f64,
@@ -313,7 +317,7 @@ impl<'a> Refiner<'a> {
         let mut r = Refiner {
             patch,
             surface: patch.surface(),
-            sampler: Sampler::new(patch.surface(), target),
+            sampler,
             region,
             t,
             p3: Vec::with_capacity(2 * n),

@@ -20,6 +20,7 @@
 use glam::{DVec2, DVec3};
 
 use crate::model::{Surface, TrimCurve};
+use crate::sampler::Sampler;
 
 /// Deepest bisection of one initial piece (2^-40 of a knot span is below f64 resolution for any
 /// practical parameter range).
@@ -74,7 +75,7 @@ pub(crate) struct FlatPoint {
 
 /// Whether the piece between `a` and `b` (with the curve evaluated by `eval`) must be split.
 fn needs_split(
-    surface: &Surface,
+    sampler: &Sampler<'_>,
     eval: &dyn Fn(f64) -> DVec2,
     a: &FlatPoint,
     b: &FlatPoint,
@@ -83,6 +84,7 @@ fn needs_split(
     if a.p3.distance(b.p3) > c.max_edge {
         return true;
     }
+    let surface = sampler.surface();
     let (ur, vr) = (surface.u_range(), surface.v_range());
     let lo = DVec2::new(ur.min, vr.min);
     let hi = DVec2::new(ur.max, vr.max);
@@ -98,7 +100,7 @@ fn needs_split(
         if dist_to_segment2(uv, a.uv, b.uv) > tol_uv {
             return true;
         }
-        let p = surface_point(surface, uv);
+        let p = sampler.point(uv);
         if dist_to_segment3(p, a.p3, b.p3) > c.tol3d {
             return true;
         }
@@ -106,7 +108,7 @@ fn needs_split(
         let chord_p = a.p3.lerp(b.p3, s);
         // On a straight piece (a range side) the chord's uv is the curve's: `p` already is its
         // surface point.
-        let on_chord = if chord_uv == uv { p } else { surface_point(surface, chord_uv) };
+        let on_chord = if chord_uv == uv { p } else { sampler.point(chord_uv) };
         if on_chord.distance(chord_p) > c.tol3d {
             return true;
         }
@@ -118,7 +120,7 @@ fn needs_split(
 /// appending points to `out` (the first point included, the last one too). `budget` is the
 /// number of points still allowed; it is decremented.
 pub(crate) fn flatten_param(
-    surface: &Surface,
+    sampler: &Sampler<'_>,
     eval: &dyn Fn(f64) -> DVec2,
     breaks: &[f64],
     c: &FlattenCriteria,
@@ -127,7 +129,7 @@ pub(crate) fn flatten_param(
 ) {
     let mk = |t: f64| {
         let uv = eval(t);
-        FlatPoint { uv, p3: surface_point(surface, uv), t }
+        FlatPoint { uv, p3: sampler.point(uv), t }
     };
     let Some(&t0) = breaks.first() else { return };
     let mut prev = mk(t0);
@@ -138,7 +140,7 @@ pub(crate) fn flatten_param(
         stack.push((mk(tb), 0));
     }
     while let Some((b, depth)) = stack.pop() {
-        if depth < MAX_DEPTH && *budget > 0 && needs_split(surface, eval, &prev, &b, c) {
+        if depth < MAX_DEPTH && *budget > 0 && needs_split(sampler, eval, &prev, &b, c) {
             let m = mk(0.5 * (prev.t + b.t));
             *budget -= 1;
             stack.push((b, depth + 1));
@@ -175,7 +177,7 @@ pub(crate) fn curve_breaks(curve: &TrimCurve) -> Vec<f64> {
 
 /// Flattens one trim curve over `[min, max]`.
 pub(crate) fn flatten_curve(
-    surface: &Surface,
+    sampler: &Sampler<'_>,
     curve: &TrimCurve,
     c: &FlattenCriteria,
     budget: &mut usize,
@@ -183,14 +185,14 @@ pub(crate) fn flatten_curve(
     let breaks = curve_breaks(curve);
     let eval = |t: f64| curve.point(t);
     let mut out = Vec::new();
-    flatten_param(surface, &eval, &breaks, c, budget, &mut out);
+    flatten_param(sampler, &eval, &breaks, c, budget, &mut out);
     out
 }
 
 /// Flattens the straight uv segment `a -> b` (a side of the active range), returning its points
 /// including both ends; `t` runs over `[0, 1]`.
 pub(crate) fn flatten_segment(
-    surface: &Surface,
+    sampler: &Sampler<'_>,
     a: DVec2,
     b: DVec2,
     c: &FlattenCriteria,
@@ -212,6 +214,7 @@ pub(crate) fn flatten_segment(
         }
         p
     };
+    let surface = sampler.surface();
     // Cut at the knots crossed, so creases along the side get a vertex.
     let mut breaks = vec![0.0];
     let d = b - a;
@@ -231,20 +234,20 @@ pub(crate) fn flatten_segment(
     breaks.push(1.0);
     // A side collapsed to one 3D point (a pole) gets no points between its ends: each one would
     // only add a triangle with no 3D area.
-    let p0 = surface_point(surface, a);
+    let p0 = sampler.point(a);
     let size = surface.control_bounds();
     let eps = 1e-12 * size.0.distance(size.1).max(f64::MIN_POSITIVE);
     let collapsed = [0.25, 0.5, 0.75]
         .into_iter()
         .chain(breaks.iter().copied())
-        .all(|t| surface_point(surface, eval(t)).distance(p0) <= eps);
+        .all(|t| sampler.point(eval(t)).distance(p0) <= eps);
     if collapsed {
         return vec![
             FlatPoint { uv: a, p3: p0, t: 0.0 },
-            FlatPoint { uv: b, p3: surface_point(surface, b), t: 1.0 },
+            FlatPoint { uv: b, p3: sampler.point(b), t: 1.0 },
         ];
     }
     let mut out = Vec::new();
-    flatten_param(surface, &eval, &breaks, c, budget, &mut out);
+    flatten_param(sampler, &eval, &breaks, c, budget, &mut out);
     out
 }

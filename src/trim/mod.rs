@@ -39,6 +39,7 @@ pub(crate) use flatten::{
 
 use crate::error::{ValidationError, ValidationErrorKind, Warning, WarningKind};
 use crate::model::{Interval, Patch, Sense, Surface};
+use crate::sampler::Sampler;
 
 /// Largest number of polyline points [`TrimRegion::new`] produces in total (flattening stops
 /// refining, never fails, when it is reached).
@@ -129,6 +130,11 @@ impl TrimRegion {
     /// Flattens with explicit criteria and a point budget (decremented; flattening gets coarser
     /// when it runs out).
     pub(crate) fn build(patch: &Patch, c: &FlattenCriteria, budget: &mut usize) -> TrimRegion {
+        Self::build_with(patch, &Sampler::new(patch.surface(), c.tol3d), c, budget)
+    }
+
+    /// [`build`](Self::build) with the caller's sampler of the patch's surface.
+    pub(crate) fn build_with(patch: &Patch, sampler: &Sampler<'_>, c: &FlattenCriteria, budget: &mut usize) -> TrimRegion {
         let surface = patch.surface();
         let mut loops = Vec::with_capacity(patch.loops().len());
         for (index, lp) in patch.loops().iter().enumerate() {
@@ -136,7 +142,7 @@ impl TrimRegion {
             let mut params: Vec<CurveParam> = Vec::new();
             let nc = lp.curves().len();
             for (ci, curve) in lp.curves().iter().enumerate() {
-                let flat = flatten::flatten_curve(surface, curve, c, budget);
+                let flat = flatten::flatten_curve(sampler, curve, c, budget);
                 let last = flat.len().saturating_sub(1);
                 for (k, fp) in flat.into_iter().enumerate() {
                     // The joint with the previous curve is that curve's end point (snapped);

@@ -1,4 +1,4 @@
-//! Fast surface points for the refinement's error measure.
+//! Fast surface points for flattening and for the refinement's error measure.
 //!
 //! Inside one knot-span cell a NURBS surface is a (rational) tensor-product polynomial. The
 //! [`Sampler`] converts every cell once to the power basis in the cell's local parameters
@@ -14,7 +14,9 @@
 
 use glam::{DVec2, DVec3, DVec4};
 
-use crate::model::{KnotVector, Surface};
+use std::ops::{Add, Mul};
+
+use crate::model::{Interval, KnotVector, Surface};
 
 /// The largest number of cell coefficients the sampler converts (beyond: direct evaluation).
 const MAX_COEFFICIENTS: usize = 1 << 16;
@@ -32,15 +34,37 @@ struct Spans {
     /// `coef[(s - p) * order * order + k * order + i]`: coefficient of `x^i` of the `k`-th
     /// non-zero basis function on span `s`.
     coef: Vec<f64>,
+    /// The non-empty spans (indices `s - p`) and their start knots.
+    nonempty: Vec<usize>,
+    nonempty_start: Vec<f64>,
+    /// Span look-up: bucket `b` of the active range holds the position in `nonempty` of the
+    /// last span starting at or before the bucket's start.
+    lut: Vec<u32>,
+    lo: f64,
+    hi: f64,
+    inv_width: f64,
+    /// The span of the range's upper end (the last non-empty span starting below it).
+    last: usize,
 }
 
 impl Spans {
-    fn new(kv: &KnotVector) -> Spans {
+    fn new(kv: &KnotVector, r: Interval) -> Spans {
         let (o, p) = (kv.order, kv.order - 1);
         let k = &kv.knots;
         let n = kv.count - 1;
         let count = n + 1 - p;
-        let mut spans = Spans { start: vec![0.0; count], inv_len: vec![0.0; count], coef: vec![0.0; count * o * o] };
+        let mut spans = Spans {
+            start: vec![0.0; count],
+            inv_len: vec![0.0; count],
+            coef: vec![0.0; count * o * o],
+            nonempty: Vec::new(),
+            nonempty_start: Vec::new(),
+            lut: Vec::new(),
+            lo: r.min,
+            hi: r.max,
+            inv_width: 0.0,
+            last: 0,
+        };
         for s in p..=n {
             let (k0, h) = (k[s], k[s + 1] - k[s]);
             spans.start[s - p] = k0;
@@ -48,6 +72,8 @@ impl Spans {
                 continue;
             }
             spans.inv_len[s - p] = 1.0 / h;
+            spans.nonempty.push(s - p);
+            spans.nonempty_start.push(k0);
             // A2.2 on polynomials in x (t = k0 + h x): left[j] = t - k[s+1-j], right[j] = k[s+j] - t.
             let mut out = [[0.0f64; MAX_ORDER]; MAX_ORDER];
             out[0][0] = 1.0;
@@ -78,7 +104,30 @@ impl Spans {
                 spans.coef[base + kk * o..base + kk * o + o].copy_from_slice(&poly[..o]);
             }
         }
+        // The same spans as `KnotVector::find_span_in`: the last non-empty span starting at or
+        // before t, and below the upper end for t at it.
+        let ns = &spans.nonempty_start;
+        let last_before = |t: f64, strict: bool| ns.iter().rposition(|&a| if strict { a < t } else { a <= t }).unwrap_or(0);
+        spans.last = spans.nonempty.get(last_before(r.max, true)).copied().unwrap_or(0);
+        let buckets = (4 * ns.len()).clamp(1, 4096);
+        let width = (r.max - r.min) / buckets as f64;
+        spans.inv_width = if width > 0.0 { 1.0 / width } else { 0.0 };
+        spans.lut = (0..buckets).map(|b| last_before(r.min + b as f64 * width, false) as u32).collect();
         spans
+    }
+
+    /// The span index (`s - p`) of `t` in the active range.
+    #[inline(always)]
+    fn find(&self, t: f64) -> usize {
+        if t >= self.hi {
+            return self.last;
+        }
+        let b = ((t - self.lo) * self.inv_width) as usize;
+        let mut k = self.lut.get(b).or(self.lut.last()).copied().unwrap_or(0) as usize;
+        while k + 1 < self.nonempty_start.len() && self.nonempty_start[k + 1] <= t {
+            k += 1;
+        }
+        self.nonempty.get(k).copied().unwrap_or(0)
     }
 }
 
@@ -94,7 +143,9 @@ struct Cells {
     v: Spans,
     /// Spans along u (including empty ones).
     nsu: usize,
-    coef: Vec<DVec4>,
+    /// Homogeneous coefficients (rational surfaces) or 3D ones.
+    coef4: Vec<DVec4>,
+    coef3: Vec<DVec3>,
 }
 
 impl<'a> Sampler<'a> {
@@ -108,6 +159,8 @@ impl<'a> Sampler<'a> {
         let size = nsu.saturating_mul(nsv).saturating_mul(ou * ov);
         let worth = target > MIN_RELATIVE_TARGET * scale
             && scale.is_finite()
+            && surface.urange.length() > 0.0
+            && surface.vrange.length() > 0.0
             && ou.max(ov) <= MAX_ORDER
             && size <= MAX_COEFFICIENTS;
         Sampler { surface, cells: worth.then(|| Cells::new(surface, nsu, nsv)) }
@@ -121,31 +174,44 @@ impl<'a> Sampler<'a> {
             return crate::trim::surface_point(s, uv);
         };
         let (u, v) = (uv.x.clamp(s.urange.min, s.urange.max), uv.y.clamp(s.vrange.min, s.vrange.max));
-        let (su, sv) = s.spans(u, v);
-        let (iu, iv) = (su + 1 - s.u.order, sv + 1 - s.v.order);
+        let (iu, iv) = (c.u.find(u), c.v.find(v));
         let x = (u - c.u.start[iu]) * c.u.inv_len[iu];
         let y = (v - c.v.start[iv]) * c.v.inv_len[iv];
         let (ou, ov) = (s.u.order, s.v.order);
         let base = (iv * c.nsu + iu) * ou * ov;
-        let a = &c.coef[base..base + ou * ov];
-        let h = match (ou, ov) {
-            (4, 4) => horner::<4, 4>(a, x, y),
-            (3, 3) => horner::<3, 3>(a, x, y),
-            (2, 2) => horner::<2, 2>(a, x, y),
-            _ => horner_any(a, ou, ov, x, y),
-        };
         if s.rational {
+            let h = horner_orders(&c.coef4[base..base + ou * ov], ou, ov, x, y);
             h.truncate() / h.w
         } else {
-            h.truncate()
+            horner_orders(&c.coef3[base..base + ou * ov], ou, ov, x, y)
         }
+    }
+
+    /// The surface sampled.
+    pub(crate) fn surface(&self) -> &'a Surface {
+        self.surface
+    }
+}
+
+/// The vector types the coefficients come in.
+trait Coef: Copy + Default + Add<Output = Self> + Mul<f64, Output = Self> {}
+impl Coef for DVec3 {}
+impl Coef for DVec4 {}
+
+#[inline(always)]
+fn horner_orders<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> T {
+    match (ou, ov) {
+        (4, 4) => horner::<T, 4, 4>(a, x, y),
+        (3, 3) => horner::<T, 3, 3>(a, x, y),
+        (2, 2) => horner::<T, 2, 2>(a, x, y),
+        _ => horner_any(a, ou, ov, x, y),
     }
 }
 
 #[inline(always)]
-fn horner<const OU: usize, const OV: usize>(a: &[DVec4], x: f64, y: f64) -> DVec4 {
+fn horner<T: Coef, const OU: usize, const OV: usize>(a: &[T], x: f64, y: f64) -> T {
     let a = &a[..OU * OV];
-    let mut acc = DVec4::ZERO;
+    let mut acc = T::default();
     for j in (0..OV).rev() {
         let row = &a[j * OU..j * OU + OU];
         let mut r = row[OU - 1];
@@ -157,11 +223,11 @@ fn horner<const OU: usize, const OV: usize>(a: &[DVec4], x: f64, y: f64) -> DVec
     acc
 }
 
-fn horner_any(a: &[DVec4], ou: usize, ov: usize, x: f64, y: f64) -> DVec4 {
-    let mut acc = DVec4::ZERO;
+fn horner_any<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> T {
+    let mut acc = T::default();
     for j in (0..ov).rev() {
         let row = &a[j * ou..j * ou + ou];
-        let mut r = DVec4::ZERO;
+        let mut r = T::default();
         for i in (0..ou).rev() {
             r = r * x + row[i];
         }
@@ -172,7 +238,7 @@ fn horner_any(a: &[DVec4], ou: usize, ov: usize, x: f64, y: f64) -> DVec4 {
 
 impl Cells {
     fn new(s: &Surface, nsu: usize, nsv: usize) -> Cells {
-        let (u, v) = (Spans::new(&s.u), Spans::new(&s.v));
+        let (u, v) = (Spans::new(&s.u, s.urange), Spans::new(&s.v, s.vrange));
         let (ou, ov) = (s.u.order, s.v.order);
         let nuc = s.u.count;
         let mut coef = vec![DVec4::ZERO; nsu * nsv * ou * ov];
@@ -202,7 +268,8 @@ impl Cells {
                 }
             }
         }
-        Cells { u, v, nsu, coef }
+        let (coef4, coef3) = if s.rational { (coef, Vec::new()) } else { (Vec::new(), coef.iter().map(|c| c.truncate()).collect()) };
+        Cells { u, v, nsu, coef4, coef3 }
     }
 }
 
@@ -262,6 +329,24 @@ mod tests {
                     }
                 }
                 assert!(worst < 1e-12, "orders {ou}x{ov} rational {rational}: {worst}");
+            }
+        }
+    }
+
+    #[test]
+    fn span_lookup_matches_find_span() {
+        for (ou, ov) in [(2, 2), (4, 4), (5, 3)] {
+            let p = patch(ou, ov, false);
+            let s = p.surface();
+            let c = Sampler::new(s, 1e-3).cells.unwrap();
+            for (spans, kv, r) in [(&c.u, &s.u, s.urange), (&c.v, &s.v, s.vrange)] {
+                // Every knot in the range, the range ends, and many points between.
+                let mut ts: Vec<f64> = kv.knots.iter().copied().filter(|&t| t >= r.min && t <= r.max).collect();
+                ts.extend((0..=997).map(|i| r.lerp(i as f64 / 997.0)));
+                ts.extend([r.min, r.max]);
+                for t in ts {
+                    assert_eq!(spans.find(t), kv.find_span_in(t, r.max) + 1 - kv.order, "t = {t}");
+                }
             }
         }
     }
