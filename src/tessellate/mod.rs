@@ -63,10 +63,11 @@ pub struct TessellateOptions {
     pub max_triangles: usize,
     /// The smallest 3D angle (degrees) refinement aims for once the tolerance is met: a
     /// triangle below it gets a point at its off-centre, unless it is already tiny (longest edge
-    /// below 4 tolerances), shaped by the tolerance (error above half of it: e.g. the long
-    /// strips along a cylinder, which are right) or the shape budget (half the triangles the
-    /// tolerance needed) is spent; so the bound holds where the tolerance allows, not
-    /// everywhere. Clamped to `[0, 30]`; 0 turns shape refinement off. Default
+    /// below 4 tolerances), well shaped in the surface's error metric (stretched along a
+    /// direction of low curvature, as the tolerance wants: e.g. the long strips along a
+    /// cylinder), or the shape budget (one point per two triangles the tolerance needed) is
+    /// spent; so the bound holds where the tolerance allows, not everywhere. Clamped to
+    /// `[0, 30]`; 0 turns shape refinement off (fewest triangles). Default
     /// [`TessellateOptions::DEFAULT_MIN_ANGLE`].
     pub min_angle: f64,
 }
@@ -77,7 +78,9 @@ impl TessellateOptions {
     /// The refinement drives each triangle's measured error below this fraction of the
     /// tolerance, so that the error between the measured points stays within it.
     pub const SAFETY: f64 = 0.9;
-    /// Default [`TessellateOptions::min_angle`], in degrees.
+    /// Default [`TessellateOptions::min_angle`], in degrees. Measured on the bundled patches:
+    /// W3 gets 12 more triangles (419 -> 431) and a smallest angle of 19.6 degrees instead of
+    /// 6.3; patches where fixing one sliver makes the next cost up to 25% more.
     pub const DEFAULT_MIN_ANGLE: f64 = 20.0;
     /// The default options.
     pub const DEFAULT: TessellateOptions = TessellateOptions {

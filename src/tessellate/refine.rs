@@ -274,6 +274,8 @@ struct Refiner<'a> {
     trim_checked: bool,
     /// The uv tolerance of the trim criteria (parameter units).
     tol_uv: f64,
+    /// The diagonal of the control points' box (model units).
+    size: f64,
     stats: RefineStats,
     kept: Vec<[u32; 3]>,
     max_dev: f64,
@@ -314,6 +316,11 @@ impl<'a> Refiner<'a> {
             loop_edges: None,
             trim_checked: true,
             tol_uv: 0.0,
+            size: {
+                let (lo, hi) = patch.surface().control_bounds();
+                let d = lo.distance(hi);
+                if d > 0.0 && d.is_finite() { d } else { 1.0 }
+            },
             stats: RefineStats::default(),
             kept: Vec::new(),
             max_dev: 0.0,

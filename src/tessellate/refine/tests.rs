@@ -153,11 +153,58 @@ fn boundary_edges_are_split_on_their_trim_curve() {
     assert!((hole - exact).abs() <= 2.0 * std::f64::consts::PI * 0.3 * 1e-3 * 2f64.sqrt(), "hole {hole} vs {exact}");
 }
 
+/// The smallest angle (radians) of a uv triangle in the error metric of the surface at its
+/// centroid, from the exact derivatives: in an orthonormal frame of the tangent plane (Cholesky
+/// of the first fundamental form `I = L L^T`), `|II'| + (8 T / size^2) Id`, with `II'` the second
+/// fundamental form in that frame made positive (absolute principal curvatures). A flat
+/// direction may be as long as the patch: a strip along a cylinder is well shaped in it, a
+/// sliver on an evenly curved or flat surface is not.
+fn exact_metric_angle(patch: &Patch, uv: [DVec2; 3], target: f64) -> f64 {
+    let s = patch.surface();
+    let c = (uv[0] + uv[1] + uv[2]) / 3.0;
+    let d = s.derivatives(c.x, c.y).expect("inside the range");
+    let n = d.du.cross(d.dv).normalize_or_zero();
+    let (e, f, g) = (d.du.dot(d.du), d.du.dot(d.dv), d.dv.dot(d.dv));
+    let (l11, l21) = (e.sqrt(), f / e.sqrt());
+    let l22 = (g - l21 * l21).max(0.0).sqrt();
+    // II' = L^-1 II L^-T; L^-1 = [[1/l11, 0], [-l21/(l11 l22), 1/l22]].
+    let (a, b, cc) = (d.duu.dot(n), d.duv.dot(n), d.dvv.dot(n));
+    let li = [[1.0 / l11, 0.0], [-l21 / (l11 * l22), 1.0 / l22]];
+    let ii = [[a, b], [b, cc]];
+    let mut m = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            for k in 0..2 {
+                for l in 0..2 {
+                    m[i][j] += li[i][k] * ii[k][l] * li[j][l];
+                }
+            }
+        }
+    }
+    let (a, b, cc) = (m[0][0], m[0][1], m[1][1]);
+    let rad = (0.25 * (a - cc) * (a - cc) + b * b).sqrt();
+    let (k1, k2) = ((0.5 * (a + cc) + rad).abs(), (0.5 * (a + cc) - rad).abs());
+    let th = 0.5 * (2.0 * b).atan2(a - cc);
+    let (u1, u2) = (DVec2::new(th.cos(), th.sin()), DVec2::new(-th.sin(), th.cos()));
+    let size = {
+        let (lo, hi) = s.control_bounds();
+        lo.distance(hi)
+    };
+    let floor = 8.0 * target / (size * size);
+    let (s1, s2) = ((k1 + floor).sqrt(), (k2 + floor).sqrt());
+    let map = |v: DVec2| {
+        let w = DVec2::new(l11 * v.x + l21 * v.y, l22 * v.y); // L^T v: 3D-length coordinates
+        DVec3::new(w.dot(u1) * s1, w.dot(u2) * s2, 0.0)
+    };
+    smallest_angle([0, 1, 2].map(|k| map(uv[k] - uv[0])))
+}
+
 #[test]
 fn smallest_angle_bound_holds_where_promised() {
     // On every example patch: a triangle below the bound is tiny (longest 3D edge under
-    // MIN_SIZE targets), has an edge collapsed to a point, or is shaped by the tolerance (its
-    // independently sampled error is a good part of the target), unless the shape budget ran out.
+    // MIN_SIZE targets), has an edge collapsed to a point, or is stretched the way the surface's
+    // curvature allows (well shaped in the exact error metric: a strip along a cylinder), unless
+    // the shape budget ran out. And the bound costs few triangles.
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -166,18 +213,23 @@ fn smallest_angle_bound_holds_where_promised() {
         .collect();
     names.sort();
     let bound = TessellateOptions::DEFAULT_MIN_ANGLE.to_radians();
-    let mut checked = 0;
+    let (mut below, mut below_off) = (0, 0);
     for name in &names {
         let patch = example(name);
         let t = default_tolerance(patch.surface());
         let target = t * TessellateOptions::SAFETY;
         let (mesh, _, stats) = run_inner(&patch, t, &TessellateOptions::DEFAULT, 1.0).unwrap();
         let off = run_inner(&patch, t, &TessellateOptions::DEFAULT.with_min_angle(0.0), 1.0).unwrap().0;
-        // The bound costs at most the shape budget (plus the tolerance's own follow-ups).
-        assert!(mesh.triangle_count() as f64 <= 1.7 * off.triangle_count() as f64 + 16.0, "{name}");
-        if stats.shape_budget_spent {
-            continue;
-        }
+        // The budget: a shape point per two tolerance triangles at most (each adds two).
+        assert!(mesh.triangle_count() <= 2 * off.triangle_count() + 16, "{name}: {stats:?}");
+        assert!(!stats.shape_budget_spent, "{name}");
+        let sub = |m: &Mesh| {
+            (0..m.triangle_count())
+                .filter(|&k| smallest_angle(m.triangle(k).map(|i| DVec3::from(m.positions[i as usize]))) < bound)
+                .count()
+        };
+        below += sub(&mesh);
+        below_off += sub(&off);
         for k in 0..mesh.triangle_count() {
             let p = mesh.triangle(k).map(|i| DVec3::from(mesh.positions[i as usize]));
             if smallest_angle(p) >= bound {
@@ -186,10 +238,16 @@ fn smallest_angle_bound_holds_where_promised() {
             let len = [0, 1, 2].map(|i| p[i].distance(p[(i + 1) % 3]));
             let tiny = len[0].max(len[1]).max(len[2]) < MIN_SIZE * target;
             let collapsed = len[0].min(len[1]).min(len[2]) <= 1e-9 * target;
-            let dev = triangle_deviation(&patch, &mesh, k);
-            assert!(tiny || collapsed || dev > 0.25 * target, "{name}: triangle {k} below the bound, deviation {:.2} T", dev / t);
-            checked += 1;
+            let uv = mesh.triangle(k).map(|i| DVec2::from(mesh.uvs[i as usize]));
+            let metric = exact_metric_angle(&patch, uv, target);
+            assert!(
+                tiny || collapsed || metric >= 0.6 * bound,
+                "{name}: triangle {k}: 3D angle {:.1}, metric angle {:.1} deg",
+                smallest_angle(p).to_degrees(),
+                metric.to_degrees()
+            );
         }
     }
-    assert!(checked > 0);
+    // The slivers are mostly gone.
+    assert!(below * 2 < below_off, "{below} triangles below the bound, {below_off} without it");
 }
