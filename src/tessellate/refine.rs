@@ -31,6 +31,7 @@ use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
 use spade::{CdtEdge, Triangulation};
 
 use super::cdt::{scaling_for, CdtInput, TrimCdt, TrimVertex};
+use super::sampler::Sampler;
 use super::seed::{seeds, Seeding};
 use super::{TessellateError, TessellateOptions};
 use crate::mesh::Mesh;
@@ -148,6 +149,9 @@ pub(crate) fn run_inner(
     let corners = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
     let sides: Vec<Vec<DVec2>> = (0..4)
         .map(|k| {
+            if input.side_is_removed(k, &region) {
+                return vec![corners[k], corners[(k + 1) % 4]];
+            }
             let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
             side.iter().map(|p| p.uv).collect()
         })
@@ -202,8 +206,18 @@ impl std::hash::Hasher for FastHasher {
         self.0
     }
     fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(b as u64);
+        // Integer arrays (the `[u32; 3]` triangle keys) arrive here as their raw bytes.
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(c);
+            self.write_u64(u64::from_le_bytes(w));
+        }
+        let rest = chunks.remainder();
+        if !rest.is_empty() {
+            let mut w = [0u8; 8];
+            w[..rest.len()].copy_from_slice(rest);
+            self.write_u64(u64::from_le_bytes(w));
         }
     }
     fn write_u32(&mut self, i: u32) {
@@ -248,6 +262,8 @@ fn edge_key(a: u32, b: u32) -> u64 {
 struct Refiner<'a> {
     patch: &'a Patch,
     surface: &'a Surface,
+    /// Surface points for the error samples.
+    sampler: Sampler<'a>,
     /// The kept region; refinement inserts the points of boundary splits into its loops.
     region: TrimRegion,
     t: TrimCdt,
@@ -299,6 +315,7 @@ impl<'a> Refiner<'a> {
         let mut r = Refiner {
             patch,
             surface: patch.surface(),
+            sampler: Sampler::new(patch.surface(), target),
             region,
             t,
             p3: Vec::with_capacity(2 * n),
@@ -547,11 +564,11 @@ impl<'a> Refiner<'a> {
         let mut err = 0.0f64;
         for k in 0..3 {
             let j = (k + 1) % 3;
-            let surface = self.surface;
+            let sampler = &self.sampler;
             e[k] = *self
                 .mid
                 .entry(edge_key(tri[k], tri[j]))
-                .or_insert_with(|| surface_point(surface, uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
+                .or_insert_with(|| sampler.point(uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
             let mut l = e[k].length();
             if con[k] {
                 l = l.max(self.trim_error(tri[k], tri[j], false));
@@ -564,7 +581,7 @@ impl<'a> Refiner<'a> {
             err = err.max(l);
         }
         let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
-        let ec = (surface_point(self.surface, cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
+        let ec = (self.sampler.point(cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
         err = err.max(ec);
         // Quadratic model through the vertices (zero) and the edge midpoints:
         // e(l) = 4 (e01 l0 l1 + e12 l1 l2 + e20 l2 l0).
@@ -608,9 +625,9 @@ impl<'a> Refiner<'a> {
             let j = (k + 1) % 3;
             // Orient from the smaller index so both triangles share the samples.
             let (a, b) = if tri[k] < tri[j] { (k, j) } else { (j, k) };
-            let surface = self.surface;
+            let sampler = &self.sampler;
             let q = *self.quarter.entry(edge_key(tri[k], tri[j])).or_insert_with(|| {
-                [0.25, 0.75].map(|s| (surface_point(surface, uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
+                [0.25, 0.75].map(|s| (sampler.point(uv[a].lerp(uv[b], s)) - p[a].lerp(p[b], s)).length())
             });
             let trim = if con[k] { self.trim_error(tri[k], tri[j], true) } else { 0.0 };
             for (i, s) in [0.25, 0.75].into_iter().enumerate() {

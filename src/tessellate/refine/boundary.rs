@@ -176,7 +176,7 @@ impl Refiner<'_> {
         let ss: &[f64] = if full { &[0.5, 0.25, 0.75] } else { &[0.5] };
         for &s in ss {
             let c = curve.point(le.t0 + (le.t1 - le.t0) * s);
-            let d3 = dist_to_segment3(surface_point(self.surface, c), pa, pb);
+            let d3 = dist_to_segment3(self.sampler.point(c), pa, pb);
             let duv = dist_to_segment2(c, ua, ub) * uv_scale;
             err = err.max(d3).max(duv);
         }
