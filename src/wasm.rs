@@ -20,8 +20,8 @@ use from_js::{is_array, object_keys, read_array, read_patch, type_phrase, Input}
 /// Largest grid accepted by `evaluateGrid` (points): the result holds 6 doubles per point.
 pub const MAX_GRID_POINTS: usize = 1 << 22;
 
-/// Values (doubles) per block of rows `evaluateGrid` evaluates at a time (2 MiB).
-const GRID_BLOCK_VALUES: usize = 1 << 18;
+/// Values (doubles) per block of rows `evaluateGrid` evaluates at a time (256 KiB).
+const GRID_BLOCK_VALUES: usize = 1 << 15;
 
 /// Installs the panic hook when the module is instantiated (a panic would be a bug: the core
 /// does not panic on any input; with `panic = "abort"` it would trap, and the hook logs why).
@@ -278,23 +278,22 @@ impl NurbsPatch {
             }
         }
         // The result arrays are allocated in JavaScript and filled a block of rows at a time
-        // from small reused buffers: one full-size buffer in WASM memory as well, zeroed and then
-        // copied, cost about half the time of a 1000x1000 grid.
-        let eval_err = |e| crate_error(&crate::Error::Eval(e));
+        // from small reused buffers (that stay in cache): one full-size buffer in WASM memory as
+        // well, zeroed and then copied, cost about half the time of a 1000x1000 grid. The basis
+        // functions are computed once for the whole grid.
+        let grid = crate::SurfaceGrid::new(s, &us, &vs).map_err(|e| crate_error(&crate::Error::Eval(e)))?;
         let row = 3 * us.len();
         let rows = (GRID_BLOCK_VALUES / row.max(1)).clamp(1, vs.len().max(1));
         let out_points = Float64Array::new_with_length((3 * n) as u32);
         let out_normals = with_normals.then(|| Float64Array::new_with_length((3 * n) as u32));
         let mut points = vec![0.0; row * rows];
         let mut normals = if with_normals { vec![0.0; row * rows] } else { Vec::new() };
-        if n == 0 {
-            s.evaluate_grid_flat(&us, &vs, &mut [], with_normals.then_some(&mut [][..])).map_err(eval_err)?;
-        }
-        for (k, block) in vs.chunks(rows).enumerate() {
-            let m = row * block.len();
+        for j0 in (0..vs.len()).step_by(rows) {
+            let j1 = (j0 + rows).min(vs.len());
+            let m = row * (j1 - j0);
             let nrm = if with_normals { Some(&mut normals[..m]) } else { None };
-            s.evaluate_grid_flat(&us, block, &mut points[..m], nrm).map_err(eval_err)?;
-            let at = (k * rows * row) as u32;
+            grid.rows_flat(j0..j1, &mut points[..m], nrm).map_err(|e| crate_error(&crate::Error::Eval(e)))?;
+            let at = (j0 * row) as u32;
             out_points.subarray(at, at + m as u32).copy_from(&points[..m]);
             if let Some(out) = &out_normals {
                 out.subarray(at, at + m as u32).copy_from(&normals[..m]);

@@ -66,6 +66,7 @@ mod fill;
 mod invalid;
 mod raster;
 mod region;
+mod glyph;
 mod scan;
 pub mod scene;
 mod text;

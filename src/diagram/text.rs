@@ -1,51 +1,46 @@
 //! Text for the raster backend: the embedded DejaVu Sans subset (see `assets/fonts/README.md`),
-//! rasterised with fontdue and blended into the pixmap at whole-pixel positions, so glyphs stay
-//! crisp.
+//! outlines read by `glyph.rs` and filled by the diagram's anti-aliased filler (`scan.rs`, exact
+//! area coverage as in font rasterisers) at whole-pixel pen positions, so glyphs stay crisp.
 
 use std::sync::OnceLock;
 
-use tiny_skia::{Pixmap, PremultipliedColorU8};
+use tiny_skia::{PathBuilder, Pixmap, PremultipliedColorU8};
 
+use super::glyph::{Font, Segment};
 use super::scene::{Anchor, Rgba};
 
 static REGULAR_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 static BOLD_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-Bold-subset.ttf");
 
-fn load(bytes: &'static [u8]) -> Option<fontdue::Font> {
-    let settings = fontdue::FontSettings { scale: 14.0, ..fontdue::FontSettings::default() };
-    fontdue::Font::from_bytes(bytes, settings).ok()
-}
-
-fn font(bold: bool) -> Option<&'static fontdue::Font> {
-    static REGULAR: OnceLock<Option<fontdue::Font>> = OnceLock::new();
-    static BOLD: OnceLock<Option<fontdue::Font>> = OnceLock::new();
+fn font(bold: bool) -> Option<&'static Font> {
+    static REGULAR: OnceLock<Option<Font>> = OnceLock::new();
+    static BOLD: OnceLock<Option<Font>> = OnceLock::new();
     if bold {
-        BOLD.get_or_init(|| load(BOLD_TTF)).as_ref()
+        BOLD.get_or_init(|| Font::parse(BOLD_TTF)).as_ref()
     } else {
-        REGULAR.get_or_init(|| load(REGULAR_TTF)).as_ref()
+        REGULAR.get_or_init(|| Font::parse(REGULAR_TTF)).as_ref()
     }
 }
 
-/// Characters outside the embedded subset are drawn as `?`.
-fn glyph_char(f: &fontdue::Font, c: char) -> char {
-    if f.has_glyph(c) {
-        c
-    } else {
-        '?'
-    }
+/// The glyph of `c`; characters outside the embedded subset are drawn as `?`.
+fn glyph(f: &Font, c: char) -> u16 {
+    f.glyph(c).or_else(|| f.glyph('?')).unwrap_or(0)
 }
 
 /// The advance width of `text` at `size` pixels, in pixels.
 pub(crate) fn measure(text: &str, size: f32, bold: bool) -> f32 {
     let Some(f) = font(bold) else { return 0.0 };
-    text.chars().map(|c| f.metrics(glyph_char(f, c), size).advance_width).sum()
+    let scale = size / f.units_per_em();
+    text.chars().map(|c| f.advance(glyph(f, c)) * scale).sum()
 }
 
 /// Ascent and descent (positive, below the baseline) of the font at `size` pixels.
 pub(crate) fn line_metrics(size: f32) -> (f32, f32) {
-    font(false)
-        .and_then(|f| f.horizontal_line_metrics(size))
-        .map_or((0.8 * size, 0.2 * size), |m| (m.ascent, -m.descent))
+    font(false).map_or((0.8 * size, 0.2 * size), |f| {
+        let (a, d) = f.vertical_metrics();
+        let scale = size / f.units_per_em();
+        (a * scale, -d * scale)
+    })
 }
 
 /// Draws `text` with its anchor point at pixel `(x, y)`.
@@ -60,34 +55,38 @@ pub(crate) fn draw(pixmap: &mut Pixmap, text: &str, x: f32, y: f32, anchor: Anch
     let left = x - hx * width;
     // The text box runs from baseline - ascent to baseline + descent.
     let baseline = (y - vy * (ascent + descent) + ascent).round();
+    let scale = size / f.units_per_em();
     let mut pen = left.round();
-    let (pw, ph) = (pixmap.width() as i64, pixmap.height() as i64);
-    let stride = pixmap.width() as usize;
-    let pixels = pixmap.pixels_mut();
+    let mut pb = PathBuilder::new();
+    let mut segs = Vec::new();
     for c in text.chars() {
-        let c = glyph_char(f, c);
-        let (m, cov) = f.rasterize(c, size);
-        let gx = pen.round() as i64 + i64::from(m.xmin);
-        let gy = baseline as i64 - i64::from(m.ymin) - m.height as i64;
-        for row in 0..m.height {
-            let py = gy + row as i64;
-            if py < 0 || py >= ph {
-                continue;
-            }
-            for col in 0..m.width {
-                let px = gx + col as i64;
-                if px < 0 || px >= pw {
-                    continue;
+        let g = glyph(f, c);
+        segs.clear();
+        f.outline(g, &mut segs);
+        // Each glyph's origin on a whole pixel (the pen advances by the unrounded widths).
+        let ox = pen.round();
+        let at = |p: [f32; 2]| (ox + p[0] * scale, baseline - p[1] * scale);
+        for s in &segs {
+            match *s {
+                Segment::Move(p) => {
+                    let (x, y) = at(p);
+                    pb.move_to(x, y);
                 }
-                let a = u32::from(cov[row * m.width + col]) * u32::from(color.a) / 255;
-                if a == 0 {
-                    continue;
+                Segment::Line(p) => {
+                    let (x, y) = at(p);
+                    pb.line_to(x, y);
                 }
-                let idx = py as usize * stride + px as usize;
-                pixels[idx] = blend(pixels[idx], color, a);
+                Segment::Quad(c, p) => {
+                    let ((cx, cy), (x, y)) = (at(c), at(p));
+                    pb.quad_to(cx, cy, x, y);
+                }
+                Segment::Close => pb.close(),
             }
         }
-        pen += m.advance_width;
+        pen += f.advance(g) * scale;
+    }
+    if let Some(path) = pb.finish() {
+        super::scan::fill_path(pixmap, &path, color, None);
     }
 }
 
@@ -111,7 +110,10 @@ mod tests {
         for bold in [false, true] {
             let f = font(bold).expect("embedded font parses");
             for c in ' '..='~' {
-                assert!(f.has_glyph(c), "{c:?} missing");
+                assert!(f.glyph(c).is_some(), "{c:?} missing");
+            }
+            for c in ['°', '×', '–', '—', '…', '←', '↑', '→', '↓', '−', '≤', '≥', '●'] {
+                assert!(f.glyph(c).is_some(), "{c:?} missing");
             }
         }
         assert!(measure("0.25", 14.0, false) > 14.0);

@@ -45,6 +45,7 @@ impl Sink3 for [f64] {
 }
 
 /// Positions of one row: `out[i] = Σ_k N_k(u_i) row[s_i + k]` (divided by w when rational).
+#[cfg_attr(all(target_arch = "wasm32", target_feature = "simd128"), allow(dead_code))]
 #[inline(always)]
 pub(super) fn positions<const O: usize, const R: bool, S: Sink3 + ?Sized>(
     row: &[[f64; 4]],
@@ -104,7 +105,7 @@ pub(super) fn positions_dyn<const R: bool, S: Sink3 + ?Sized>(
 
 /// Point and unnormalised cross product from the sums `a = Σ N P`, `au = Σ N' P`, `av = Σ N Pv`.
 #[inline(always)]
-fn finish<const R: bool>(a: [f64; 4], au: [f64; 4], av: [f64; 4]) -> ([f64; 3], [f64; 3]) {
+pub(super) fn finish<const R: bool>(a: [f64; 4], au: [f64; 4], av: [f64; 4]) -> ([f64; 3], [f64; 3]) {
     let (s, su, sv) = if R {
         let inv = 1.0 / a[3];
         let s = [a[0] * inv, a[1] * inv, a[2] * inv];
@@ -136,6 +137,7 @@ fn finish<const R: bool>(a: [f64; 4], au: [f64; 4], av: [f64; 4]) -> ([f64; 3], 
 
 /// Points and unit normals of one row; `deg[i]` receives `|Su × Sv|² · hu²` for the caller's
 /// degeneracy test (the normal written there is then replaced).
+#[cfg_attr(all(target_arch = "wasm32", target_feature = "simd128"), allow(dead_code))]
 #[inline(always)]
 pub(super) fn normals<const O: usize, const R: bool, S: Sink3 + ?Sized>(
     row: &[[f64; 4]],

@@ -16,6 +16,8 @@
 //! control points, D2). Normals follow [`Surface::normal`] exactly, including the D7 limit at
 //! poles and collapsed edges (handled by a cold path).
 
+use std::ops::Range;
+
 use glam::{DVec2, DVec3};
 
 use crate::error::EvalError;
@@ -24,6 +26,13 @@ use crate::surface::DEGENERATE_REL;
 
 mod kernels;
 use kernels::Sink3;
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+mod simd;
+// The kernels of fixed order: portable (autovectorised), or simd128 intrinsics in WebAssembly.
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+use kernels as fixed;
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+use simd as fixed;
 
 /// Something a kernel can write one 3-vector into: a [`DVec3`] or a 3-long `[f64]` chunk.
 trait Out3 {
@@ -72,6 +81,12 @@ pub(crate) struct Table {
     pub(crate) runs: Vec<Run>,
     /// First control index (`span - p`) per parameter.
     pub(crate) ctrl: Vec<usize>,
+    /// `val` and `der` per point (`val_pt[i * order + k]`), for the simd128 kernels.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    pub(crate) val_pt: Vec<f64>,
+    /// Derivatives per point, as `val_pt`.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    pub(crate) der_pt: Vec<f64>,
 }
 
 impl Table {
@@ -86,6 +101,10 @@ impl Table {
             h2: Vec::with_capacity(n),
             runs: Vec::new(),
             ctrl: Vec::with_capacity(n),
+            #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+            val_pt: Vec::with_capacity(o * n),
+            #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+            der_pt: Vec::with_capacity(o * n),
         };
         let mut d = vec![0.0; 2 * o];
         let k = kv.knots();
@@ -95,6 +114,11 @@ impl Table {
             for c in 0..o {
                 t.val[c * n + i] = d[c];
                 t.der[c * n + i] = d[o + c];
+            }
+            #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+            {
+                t.val_pt.extend_from_slice(&d[..o]);
+                t.der_pt.extend_from_slice(&d[o..2 * o]);
             }
             let h = k[s + 1] - k[s];
             t.h2.push(h * h);
@@ -221,7 +245,7 @@ impl<'a> SurfaceGrid<'a> {
     /// [`EvalError::BufferSize`] unless `points.len() == self.len()`.
     pub fn points(&self, points: &mut [DVec3]) -> Result<(), EvalError> {
         check_len("points", self.len(), points.len())?;
-        self.run_points(points);
+        self.run_points(0..self.vs.len(), points);
         Ok(())
     }
 
@@ -231,7 +255,49 @@ impl<'a> SurfaceGrid<'a> {
     /// [`EvalError::BufferSize`] unless `points.len() == 3 * self.len()`.
     pub fn points_flat(&self, points: &mut [f64]) -> Result<(), EvalError> {
         check_len("points", 3 * self.len(), points.len())?;
-        self.run_points(points);
+        self.run_points(0..self.vs.len(), points);
+        Ok(())
+    }
+
+    /// Writes the rows `rows` of the grid only (the points at `vs[rows]`, all of `us`) into flat
+    /// buffers of `3 * us.len() * rows.len()` values, points and, if given, unit normals; the
+    /// range is clamped to `0..vs.len()`. For filling a large result a block of rows at a time
+    /// while the basis functions are computed once.
+    ///
+    /// # Errors
+    /// [`EvalError::BufferSize`] unless each buffer holds `3 * us.len()` values per row.
+    ///
+    /// # Examples
+    /// ```
+    /// # fn main() -> Result<(), nurbs_patch::Error> {
+    /// let patch = nurbs_patch::Patch::from_json(r#"{
+    ///     "nu": 2, "nv": 2, "uorder": 2, "vorder": 2,
+    ///     "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+    ///     "P": [0,0,0, 1,0,0, 0,1,0, 1,1,1]
+    /// }"#)?;
+    /// let grid = nurbs_patch::SurfaceGrid::new(patch.surface(), &[0.0, 1.0], &[0.0, 0.5, 1.0])?;
+    /// let mut row = [0.0; 6];
+    /// grid.rows_flat(1..2, &mut row, None)?;
+    /// assert_eq!(row, [0.0, 0.5, 0.0, 1.0, 0.5, 0.5]);
+    /// # Ok(()) }
+    /// ```
+    pub fn rows_flat(
+        &self,
+        rows: Range<usize>,
+        points: &mut [f64],
+        normals: Option<&mut [f64]>,
+    ) -> Result<(), EvalError> {
+        let nv = self.vs.len();
+        let rows = rows.start.min(nv)..rows.end.min(nv);
+        let n = 3 * self.us.len() * rows.len();
+        check_len("points", n, points.len())?;
+        match normals {
+            Some(nr) => {
+                check_len("normals", n, nr.len())?;
+                self.run_normals(rows, points, nr);
+            }
+            None => self.run_points(rows, points),
+        }
         Ok(())
     }
 
@@ -246,7 +312,7 @@ impl<'a> SurfaceGrid<'a> {
     ) -> Result<(), EvalError> {
         check_len("points", self.len(), points.len())?;
         check_len("normals", self.len(), normals.len())?;
-        self.run_normals(points, normals);
+        self.run_normals(0..self.vs.len(), points, normals);
         Ok(())
     }
 
@@ -261,7 +327,7 @@ impl<'a> SurfaceGrid<'a> {
     ) -> Result<(), EvalError> {
         check_len("points", 3 * self.len(), points.len())?;
         check_len("normals", 3 * self.len(), normals.len())?;
-        self.run_normals(points, normals);
+        self.run_normals(0..self.vs.len(), points, normals);
         Ok(())
     }
 
@@ -302,23 +368,23 @@ impl<'a> SurfaceGrid<'a> {
         }
     }
 
-    fn run_points<S: Sink3 + ?Sized>(&self, out: &mut S) {
+    fn run_points<S: Sink3 + ?Sized>(&self, rows: Range<usize>, out: &mut S) {
         let nuc = self.surface.nu();
         let rational = self.surface.is_rational();
         let mut row = vec![[0.0f64; 4]; nuc];
         let n = self.us.len();
-        for j in 0..self.vs.len() {
+        for j in rows.clone() {
             self.contract_v(j, &mut row, None);
-            let o = out.sub(j * n, n);
+            let o = out.sub((j - rows.start) * n, n);
             if rational {
-                dispatch!(self.u.order, O => kernels::positions::<O, true, S>(&row, &self.u, o), kernels::positions_dyn::<true, S>(&row, &self.u, o));
+                dispatch!(self.u.order, O => fixed::positions::<O, true, S>(&row, &self.u, o), fixed::positions_dyn::<true, S>(&row, &self.u, o));
             } else {
-                dispatch!(self.u.order, O => kernels::positions::<O, false, S>(&row, &self.u, o), kernels::positions_dyn::<false, S>(&row, &self.u, o));
+                dispatch!(self.u.order, O => fixed::positions::<O, false, S>(&row, &self.u, o), fixed::positions_dyn::<false, S>(&row, &self.u, o));
             }
         }
     }
 
-    fn run_normals<S: Sink3 + ?Sized>(&self, points: &mut S, normals: &mut S) {
+    fn run_normals<S: Sink3 + ?Sized>(&self, rows: Range<usize>, points: &mut S, normals: &mut S) {
         let s = self.surface;
         let nuc = s.nu();
         let mut row = vec![[0.0f64; 4]; nuc];
@@ -331,13 +397,15 @@ impl<'a> SurfaceGrid<'a> {
         let (lo, hi) = s.control_bounds();
         let m = lo.abs().max(hi.abs()).max_element();
         let k = (DEGENERATE_REL * m * m).powi(2);
-        for (j, &v) in self.vs.iter().enumerate() {
+        for j in rows.clone() {
+            let v = self.vs[j];
             self.contract_v(j, &mut row, Some(&mut drow));
-            let (po, no) = (points.sub(j * n, n), normals.sub(j * n, n));
+            let at = (j - rows.start) * n;
+            let (po, no) = (points.sub(at, n), normals.sub(at, n));
             if s.is_rational() {
-                dispatch!(self.u.order, O => kernels::normals::<O, true, S>(&row, &drow, &self.u, po, no, &mut deg), kernels::normals_dyn::<true, S>(&row, &drow, &self.u, po, no, &mut deg));
+                dispatch!(self.u.order, O => fixed::normals::<O, true, S>(&row, &drow, &self.u, po, no, &mut deg), fixed::normals_dyn::<true, S>(&row, &drow, &self.u, po, no, &mut deg));
             } else {
-                dispatch!(self.u.order, O => kernels::normals::<O, false, S>(&row, &drow, &self.u, po, no, &mut deg), kernels::normals_dyn::<false, S>(&row, &drow, &self.u, po, no, &mut deg));
+                dispatch!(self.u.order, O => fixed::normals::<O, false, S>(&row, &drow, &self.u, po, no, &mut deg), fixed::normals_dyn::<false, S>(&row, &drow, &self.u, po, no, &mut deg));
             }
             let hv2 = self.v.h2[j];
             for (i, &d) in deg.iter().enumerate() {
@@ -350,7 +418,8 @@ impl<'a> SurfaceGrid<'a> {
     }
 }
 
-/// Calls the kernel monomorphised for orders 2..=8, or the generic one.
+/// Calls the kernel monomorphised for orders 2..=8 (2..=4 in WebAssembly, for size), or the
+/// generic one.
 macro_rules! dispatch {
     ($order:expr, $o:ident => $fixed:expr, $dynamic:expr) => {
         match $order {
@@ -366,18 +435,22 @@ macro_rules! dispatch {
                 const $o: usize = 4;
                 $fixed
             }
+            #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
             5 => {
                 const $o: usize = 5;
                 $fixed
             }
+            #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
             6 => {
                 const $o: usize = 6;
                 $fixed
             }
+            #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
             7 => {
                 const $o: usize = 7;
                 $fixed
             }
+            #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
             8 => {
                 const $o: usize = 8;
                 $fixed
