@@ -119,3 +119,65 @@ fn binding_tessellates_the_plane_exactly() {
     let err = patch.tessellate(&opts).err().unwrap();
     assert!(get(&err, "message").as_string().unwrap().contains("tolerance"));
 }
+
+/// Clamped knots of order `k` for `n` control points, uneven interior spacing.
+fn clamped_knots(n: usize, k: usize) -> Vec<f64> {
+    let inner = n - k;
+    let mut t = vec![0.0; k];
+    t.extend((1..=inner).map(|i| (i as f64 / (inner + 1) as f64).powf(1.3)));
+    t.extend(std::iter::repeat(1.0).take(k));
+    t
+}
+
+#[wasm_bindgen_test]
+fn core_grid_kernels_reproduce_a_plane_for_every_order() {
+    // Control points at the Greville abscissae on the plane z = a x + b y + c: a B-spline
+    // reproduces linear functions, so S(u, v) = (u, v, a u + b v + c) exactly; with weights the
+    // surface still lies on the plane (affine invariance). Unit normal (-a, -b, 1) / |.|. Orders
+    // 2..=4 run the unrolled simd128 kernels, 5..=8 the runtime-order one, 9+ the portable loop.
+    let (a, b, c) = (0.3, -0.7, 0.25);
+    let nrm = glam::DVec3::new(-a, -b, 1.0).normalize();
+    let us: Vec<f64> = (0..=40).map(|i| (f64::from(i) / 40.0).powf(1.2)).collect();
+    let vs: Vec<f64> = (0..=17).map(|j| f64::from(j) / 17.0).collect();
+    for k in 2..=10usize {
+        let n = k + 3;
+        let t = clamped_knots(n, k);
+        let grev = |i: usize| t[i + 1..i + k].iter().sum::<f64>() / (k - 1) as f64;
+        for rational in [false, true] {
+            let mut ctrl = Vec::new();
+            for j in 0..n {
+                for i in 0..n {
+                    let (x, y) = (grev(i), grev(j));
+                    let z = a * x + b * y + c;
+                    let w = if rational { 0.5 + ((i * 5 + j * 3) % 4) as f64 / 3.0 } else { 1.0 };
+                    ctrl.extend(if rational { vec![x * w, y * w, z * w, w] } else { vec![x, y, z] });
+                }
+            }
+            let key = if rational { "Pw" } else { "P" };
+            let json = format!(
+                r#"{{"nu": {n}, "nv": {n}, "uorder": {k}, "vorder": {k}, "uknot": {t:?}, "vknot": {t:?}, "{key}": {ctrl:?}}}"#
+            );
+            let patch = Patch::from_json(&json).unwrap();
+            let mut pts = vec![0.0; 3 * us.len() * vs.len()];
+            let mut nrms = pts.clone();
+            patch.surface().evaluate_grid_flat(&us, &vs, &mut pts, Some(&mut nrms)).unwrap();
+            let mut bare = pts.clone();
+            patch.surface().evaluate_grid_flat(&us, &vs, &mut bare, None).unwrap();
+            assert_eq!(bare, pts, "order {k}: points without normals differ");
+            for (j, &v) in vs.iter().enumerate() {
+                for (i, &u) in us.iter().enumerate() {
+                    let at = 3 * (j * us.len() + i);
+                    let (p, q) = (&pts[at..at + 3], &nrms[at..at + 3]);
+                    assert!((p[2] - (a * p[0] + b * p[1] + c)).abs() < 1e-13, "order {k} rational {rational}: off the plane at ({u}, {v})");
+                    if !rational {
+                        assert!((p[0] - u).abs() < 1e-13 && (p[1] - v).abs() < 1e-13, "order {k}: S({u}, {v}) = {p:?}");
+                    }
+                    // With weights the parametrisation may fold the orientation: compare up to sign.
+                    let q = glam::DVec3::new(q[0], q[1], q[2]);
+                    let d = if rational { (q.dot(nrm).abs() - 1.0).abs() + (q.length() - 1.0).abs() } else { (q - nrm).length() };
+                    assert!(d < 1e-12, "order {k} rational {rational}: normal {q:?} at ({u}, {v})");
+                }
+            }
+        }
+    }
+}
