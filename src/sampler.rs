@@ -187,6 +187,35 @@ impl<'a> Sampler<'a> {
         }
     }
 
+    /// The unit normal at `uv` (in the active range) from the power-basis partials, or `None`
+    /// when the sampler evaluates directly or the partials are close to parallel (there the
+    /// caller needs [`Surface::evaluate_unchecked`]'s limit normal, D7).
+    pub(crate) fn normal(&self, uv: DVec2) -> Option<DVec3> {
+        let s = self.surface;
+        let c = self.cells.as_ref()?;
+        let (iu, iv) = (c.u.find(uv.x), c.v.find(uv.y));
+        let (hu, hv) = (c.u.inv_len[iu], c.v.inv_len[iv]);
+        let x = (uv.x - c.u.start[iu]) * hu;
+        let y = (uv.y - c.v.start[iv]) * hv;
+        let (ou, ov) = (s.u.order, s.v.order);
+        let base = (iv * c.nsu + iu) * ou * ov;
+        // Partials in the cell's local parameters (the span lengths cancel in the normal's
+        // direction but not in the degeneracy test below, which uses local scales as
+        // `Surface::normal_at` does).
+        let (dx, dy) = if s.rational {
+            let (h, hx, hy) = horner_partials(&c.coef4[base..base + ou * ov], ou, ov, x, y);
+            let p = h.truncate() / h.w;
+            ((hx.truncate() - p * hx.w) / h.w, (hy.truncate() - p * hy.w) / h.w)
+        } else {
+            let (_, dx, dy) = horner_partials(&c.coef3[base..base + ou * ov], ou, ov, x, y);
+            (dx, dy)
+        };
+        let n = dx.cross(dy);
+        let len = n.length();
+        let m = dx.abs().max_element().max(dy.abs().max_element());
+        (len.is_finite() && len > 1e-6 * m * m).then(|| n / len)
+    }
+
     /// The surface sampled.
     pub(crate) fn surface(&self) -> &'a Surface {
         self.surface
@@ -221,6 +250,23 @@ fn horner<T: Coef, const OU: usize, const OV: usize>(a: &[T], x: f64, y: f64) ->
         acc = acc * y + r;
     }
     acc
+}
+
+/// Value and partials in `x` and `y` (local parameters) of a cell's polynomial.
+fn horner_partials<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> (T, T, T) {
+    let (mut s, mut sx, mut sy) = (T::default(), T::default(), T::default());
+    for j in (0..ov).rev() {
+        let row = &a[j * ou..j * ou + ou];
+        let (mut r, mut rx) = (T::default(), T::default());
+        for i in (0..ou).rev() {
+            rx = rx * x + r;
+            r = r * x + row[i];
+        }
+        sy = sy * y + s;
+        s = s * y + r;
+        sx = sx * y + rx;
+    }
+    (s, sx, sy)
 }
 
 fn horner_any<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> T {
@@ -347,6 +393,27 @@ mod tests {
                 for t in ts {
                     assert_eq!(spans.find(t), kv.find_span_in(t, r.max) + 1 - kv.order, "t = {t}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn normals_match_de_boor() {
+        for (ou, ov) in [(2, 2), (3, 3), (4, 4), (5, 3)] {
+            for rational in [false, true] {
+                let p = patch(ou, ov, rational);
+                let s = p.surface();
+                let sampler = Sampler::new(s, 1e-3);
+                let mut worst = 0.0f64;
+                for i in 0..=40 {
+                    for j in 0..=40 {
+                        let (u, v) = (s.urange.lerp(i as f64 / 40.0), s.vrange.lerp(j as f64 / 40.0));
+                        let exact = s.evaluate_unchecked(u, v).normal;
+                        let n = sampler.normal(DVec2::new(u, v)).expect("regular patch");
+                        worst = worst.max(n.distance(exact));
+                    }
+                }
+                assert!(worst < 1e-10, "orders {ou}x{ov} rational {rational}: {worst}");
             }
         }
     }

@@ -175,7 +175,7 @@ pub(crate) fn run_inner(
     r.min_angle = min_angle;
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
-    let (t, kept, max_dev, region, stats) = (r.t, r.kept, r.max_dev, r.region, r.stats);
+    let (t, kept, max_dev, region, stats, sampler) = (r.t, r.kept, r.max_dev, r.region, r.stats, r.sampler);
     let p3 = r.p3;
     // Extract the mesh.
     let mut remap = vec![u32::MAX; p3.len()];
@@ -187,9 +187,17 @@ pub(crate) fn run_inner(
             if remap[v] == u32::MAX {
                 remap[v] = mesh.positions.len() as u32;
                 let uv = verts[v].clamp(DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
-                let sp = surface.evaluate_unchecked(uv.x, uv.y);
-                mesh.positions.push(sp.point.to_array());
-                mesh.normals.push(sp.normal.to_array());
+                // The vertex's exact point, and its normal from the sampler's partials where they
+                // are well apart (the exact limit normal at degenerate points).
+                let (point, normal) = match sampler.normal(uv) {
+                    Some(n) => (p3[v], n),
+                    _ => {
+                        let sp = surface.evaluate_unchecked(uv.x, uv.y);
+                        (sp.point, sp.normal)
+                    }
+                };
+                mesh.positions.push(point.to_array());
+                mesh.normals.push(normal.to_array());
                 mesh.uvs.push(uv.to_array());
             }
             mesh.indices.push(remap[v]);
