@@ -216,6 +216,39 @@ impl<'a> Sampler<'a> {
         (len.is_finite() && len > 1e-6 * m * m).then(|| n / len)
     }
 
+    /// Point and first and second partials at `uv` (in the active range) of a polynomial
+    /// surface from the power basis, or `None` (rational surfaces, or direct evaluation).
+    pub(crate) fn derivatives2(&self, uv: DVec2) -> Option<crate::surface::SurfaceDerivatives> {
+        let s = self.surface;
+        let c = self.cells.as_ref().filter(|_| !s.rational)?;
+        let (iu, iv) = (c.u.find(uv.x), c.v.find(uv.y));
+        let (hu, hv) = (c.u.inv_len[iu], c.v.inv_len[iv]);
+        let x = (uv.x - c.u.start[iu]) * hu;
+        let y = (uv.y - c.v.start[iv]) * hv;
+        let (ou, ov) = (s.u.order, s.v.order);
+        let base = (iv * c.nsu + iu) * ou * ov;
+        let a = &c.coef3[base..base + ou * ov];
+        // Horner with derivatives along x per row, then along y over the rows.
+        let step = |(v, d1, d2): (DVec3, DVec3, DVec3), t: f64, a: DVec3| (v * t + a, d1 * t + v, d2 * t + d1);
+        let (mut f, mut fy, mut fyy) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        let (mut fx, mut fxy, mut fxx) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        for j in (0..ov).rev() {
+            let row = &a[j * ou..j * ou + ou];
+            let (r, rx, rxx2) = row.iter().rev().fold((DVec3::ZERO, DVec3::ZERO, DVec3::ZERO), |acc, &c| step(acc, x, c));
+            (f, fy, fyy) = step((f, fy, fyy), y, r);
+            (fx, fxy) = (fx * y + rx, fxy * y + fx);
+            fxx = fxx * y + rxx2;
+        }
+        Some(crate::surface::SurfaceDerivatives {
+            point: f,
+            du: fx * hu,
+            dv: fy * hv,
+            duu: fxx * (2.0 * hu * hu),
+            duv: fxy * (hu * hv),
+            dvv: fyy * (2.0 * hv * hv),
+        })
+    }
+
     /// The surface sampled.
     pub(crate) fn surface(&self) -> &'a Surface {
         self.surface
@@ -414,6 +447,26 @@ mod tests {
                     }
                 }
                 assert!(worst < 1e-10, "orders {ou}x{ov} rational {rational}: {worst}");
+            }
+        }
+    }
+
+    #[test]
+    fn second_derivatives_match_de_boor() {
+        for (ou, ov) in [(2, 2), (3, 3), (4, 4), (5, 3)] {
+            let p = patch(ou, ov, false);
+            let s = p.surface();
+            let sampler = Sampler::new(s, 1e-3);
+            assert!(Sampler::new(patch(ou, ov, true).surface(), 1e-3).derivatives2(DVec2::splat(0.5)).is_none());
+            for i in 0..=30 {
+                for j in 0..=30 {
+                    let (u, v) = (s.urange.lerp(i as f64 / 30.0), s.vrange.lerp(j as f64 / 30.0));
+                    let e = s.derivatives_unchecked(u, v, 2);
+                    let d = sampler.derivatives2(DVec2::new(u, v)).unwrap();
+                    for (a, b) in [(d.point, e.point), (d.du, e.du), (d.dv, e.dv), (d.duu, e.duu), (d.duv, e.duv), (d.dvv, e.dvv)] {
+                        assert!(a.distance(b) <= 1e-9 * (1.0 + b.length()), "orders {ou}x{ov} at ({u}, {v}): {a} vs {b}");
+                    }
+                }
             }
         }
     }

@@ -163,7 +163,7 @@ pub(crate) fn run_inner(
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
     let scaling = scaling_for(surface);
-    let seeding = Seeding { surface, region: &region, scaling, target, max_edge };
+    let seeding = Seeding { surface, sampler: &sampler, region: &region, scaling, target, max_edge };
     let seeds = seeds(&seeding, input.segments(), opts.max_triangles / 2)
         .map_err(|n| too_many(n.saturating_mul(2)))?;
     let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;

@@ -29,6 +29,8 @@ const MAX_CELLS: usize = 64;
 /// What [`seeds`] needs to know about the constraints.
 pub(super) struct Seeding<'a> {
     pub surface: &'a Surface,
+    /// Fast derivatives of `surface` (where available).
+    pub sampler: &'a crate::sampler::Sampler<'a>,
     pub region: &'a TrimRegion,
     pub scaling: Scaling,
     /// Refinement target (model units).
@@ -68,7 +70,8 @@ pub(super) fn seeds(
     let vb = breaks(surface.v_knots().knots(), surface.v_range());
     let (nu, nv) = (ub.len() - 1, vb.len() - 1);
     // Second (and first, for max_edge) derivative bounds at the cell corners and centres.
-    let corner = |i: usize, j: usize| surface.derivatives_unchecked(ub[i], vb[j], 2);
+    let ders = |u: f64, v: f64| s.sampler.derivatives2(DVec2::new(u, v)).unwrap_or_else(|| surface.derivatives_unchecked(u, v, 2));
+    let corner = |i: usize, j: usize| ders(ub[i], vb[j]);
     let corners: Vec<_> = (0..=nv).flat_map(|j| (0..=nu).map(move |i| (i, j))).map(|(i, j)| corner(i, j)).collect();
     let mut cells: Vec<(usize, usize, f64, f64)> = Vec::with_capacity(nu * nv); // (count u, count v, hu, hv)
     let mut total = 0usize;
@@ -76,7 +79,7 @@ pub(super) fn seeds(
     for j in 0..nv {
         for i in 0..nu {
             let (lu, lv) = (ub[i + 1] - ub[i], vb[j + 1] - vb[j]);
-            let centre = surface.derivatives_unchecked(0.5 * (ub[i] + ub[i + 1]), 0.5 * (vb[j] + vb[j + 1]), 2);
+            let centre = ders(0.5 * (ub[i] + ub[i + 1]), 0.5 * (vb[j] + vb[j + 1]));
             let samples = [
                 &corners[j * (nu + 1) + i],
                 &corners[j * (nu + 1) + i + 1],
