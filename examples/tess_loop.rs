@@ -1,5 +1,6 @@
-//! Profiling aid: `cargo run --release --example tess_loop -- PATCH [N] [T_SCALE]` tessellates a
-//! patch N times at T_SCALE x the default tolerance and prints the figures (the dense-sampled
+//! Profiling aid: `cargo run --release --example tess_loop -- PATCH [N] [T_SCALE] [MIN_ANGLE]`
+//! tessellates a patch N times at T_SCALE x the default tolerance (and the given
+//! `TessellateOptions::min_angle`, degrees) and prints the figures (the dense-sampled
 //! deviation is in `cargo bench --bench tessellate`).
 use nurbs_patch::{tessellate, Patch, TessellateOptions};
 fn main() {
@@ -9,7 +10,10 @@ fn main() {
     let scale: f64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1.0);
     let patch = Patch::from_json(&text).unwrap();
     let t = nurbs_patch::default_tolerance(patch.surface()) * scale;
-    let opts = TessellateOptions::DEFAULT.with_tolerance(t);
+    let mut opts = TessellateOptions::DEFAULT.with_tolerance(t);
+    if let Some(a) = args.get(4) {
+        opts = opts.with_min_angle(a.parse().unwrap());
+    }
     let m = tessellate(&patch, &opts).unwrap();
     let (start, c0) = (std::time::Instant::now(), cpu());
     for _ in 0..n {

@@ -81,7 +81,8 @@ impl TessellateOptions {
     pub const SAFETY: f64 = 0.9;
     /// Default [`TessellateOptions::min_angle`], in degrees. Measured on the bundled patches:
     /// W3 gets 12 more triangles (419 -> 431) and a smallest angle of 19.6 degrees instead of
-    /// 6.3; patches where fixing one sliver makes the next cost up to 25% more.
+    /// 6.3 (and about 9% more instructions); patches where fixing one sliver makes the next
+    /// cost up to 19% more triangles.
     pub const DEFAULT_MIN_ANGLE: f64 = 20.0;
     /// The default options.
     pub const DEFAULT: TessellateOptions = TessellateOptions {

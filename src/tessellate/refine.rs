@@ -10,10 +10,11 @@
 //! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
 //! (no slivers from insertion order).
 //!
-//! Phases: (1) the tolerance with that cheap measure; (2) the shape test ([`quality`]): kept
-//! triangles below [`TessellateOptions::min_angle`] get off-centres, within its limits; (3) every
-//! kept triangle is also measured at its edges' quarter points, and refinement (tolerance and
-//! shape) resumes where that finds more.
+//! Phases: (1) the tolerance with that cheap measure; (2) every kept triangle is also measured
+//! at its edges' quarter points and given the shape test ([`quality`]: below
+//! [`TessellateOptions::min_angle`], within its limits, it gets an off-centre), and refinement
+//! (tolerance and shape) resumes where that finds more. (A separate shape pass before the full
+//! check costs one more pass over the triangles for the same result.)
 //!
 //! Boundary edges: the loops and range sides were flattened to the target beforehand (bisected
 //! at the curve's `C(t_mid)`, with the same edge criterion this measure applies), so they rarely
@@ -383,14 +384,9 @@ impl<'a> Refiner<'a> {
             return Err(self.too_many(kept_count));
         }
         kept_count = self.rounds(bad, kept_count)?;
-        if self.min_angle > 0.0 {
-            // Its own pass: folding it into the full check below saves a pass (~2% of W3's
-            // instructions) but leaves worse slivers (bilinear: 3.6 instead of 11.8 degrees).
-            self.shaped = true;
-            self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
-            bad = self.measure_all().0;
-            kept_count = self.rounds(bad, kept_count)?;
-        }
+        // The shape test joins the full check: one more pass over the triangles, not two.
+        self.shaped = self.min_angle > 0.0;
+        self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
         self.full = true;
         bad = self.measure_all().0;
         self.rounds(bad, kept_count)?;

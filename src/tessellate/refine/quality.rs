@@ -1,6 +1,6 @@
 //! Shape refinement: no needle or cap slivers where a few more points fix them.
 //!
-//! After the tolerance is met, a kept triangle whose smallest **3D** angle is below
+//! Once the tolerance is met (with the full check), a kept triangle whose smallest **3D** angle is below
 //! [`TessellateOptions::min_angle`](crate::TessellateOptions::min_angle) gets a point at its
 //! off-centre (Üngör): on the bisector of its shortest edge, at the distance where that edge
 //! would see the bound, or its circumcentre when that is closer; computed in the CDT's scaled
@@ -24,7 +24,7 @@
 //! angle 6.3 -> 19.6 degrees, share below 20 degrees 2.1% -> 0.5%; the 10x10 patch with three
 //! loops 244 -> 304, 2.9 -> 18.7, 25% -> 1.3%; the quarter cylinder unchanged (58, its strips
 //! are right). The cost is highest where fixing one sliver makes the next (Ruppert's cascade):
-//! bicubic +15%, island-in-hole +25%; 17.5 degrees costs 2-7% there and leaves 12.4.
+//! bicubic +12%, island-in-hole +19%; 17.5 degrees costs 2-7% there and leaves 12.4.
 
 use std::collections::HashMap;
 
@@ -111,16 +111,24 @@ impl Refiner<'_> {
             return m;
         }
         let p = tri.map(|v| self.p3[v as usize]);
-        let len = [0, 1, 2].map(|k| p[k].distance(p[(k + 1) % 3]));
-        let longest = len[0].max(len[1]).max(len[2]);
+        // Squared edge lengths; the smallest angle is opposite the shortest edge (law of
+        // cosines: no trigonometry for the many triangles that pass).
+        let l2 = [0, 1, 2].map(|k| p[k].distance_squared(p[(k + 1) % 3]));
+        let k = (0..3).min_by(|&i, &j| l2[i].total_cmp(&l2[j])).unwrap_or(0);
+        let (c2, a2, b2) = (l2[k], l2[(k + 1) % 3], l2[(k + 2) % 3]);
+        let longest2 = a2.max(b2);
+        let min_size = MIN_SIZE * self.target;
         // Tiny, or with an edge collapsed to a point (at a pole the angles mean nothing).
-        if longest < MIN_SIZE * self.target || len[0].min(len[1]).min(len[2]) <= 1e-9 * self.target {
+        if longest2 < min_size * min_size || c2.sqrt() <= 1e-9 * self.target {
+            return m;
+        }
+        if a2 + b2 - c2 <= 2.0 * self.min_angle.cos() * (a2 * b2).sqrt() {
+            return m; // the smallest angle is at least the bound
+        }
+        if self.metric_angle(tri) >= self.min_angle {
             return m;
         }
         let a = smallest_angle(p);
-        if a >= self.min_angle || self.metric_angle(tri) >= self.min_angle {
-            return m;
-        }
         m.bad = true;
         m.insert = Some(Insert::Shape);
         // Below every triangle over the tolerance; the worst shape first.
