@@ -65,8 +65,9 @@ pub struct TessellateOptions {
     /// triangle below it gets a point at its off-centre, unless it is already tiny (longest edge
     /// below 4 tolerances), well shaped in the surface's error metric (stretched along a
     /// direction of low curvature, as the tolerance wants: e.g. the long strips along a
-    /// cylinder), or the shape budget (one point per two triangles the tolerance needed) is
-    /// spent; so the bound holds where the tolerance allows, not everywhere. Clamped to
+    /// cylinder), where that metric is strongly anisotropic (points among the strips of a
+    /// cylinder make Delaunay refinement undo them), or the shape budget (about one point
+    /// per eight triangles the tolerance needed, worst angles first) is spent; so the bound holds where the tolerance allows, not everywhere. Clamped to
     /// `[0, 30]`; 0 turns shape refinement off (fewest triangles). Default
     /// [`TessellateOptions::DEFAULT_MIN_ANGLE`].
     pub min_angle: f64,
@@ -80,8 +81,8 @@ impl TessellateOptions {
     pub const SAFETY: f64 = 0.9;
     /// Default [`TessellateOptions::min_angle`], in degrees. Measured on the bundled patches:
     /// W3 gets 12 more triangles (419 -> 431) and a smallest angle of 19.6 degrees instead of
-    /// 6.3 (and about 9% more instructions); patches where fixing one sliver makes the next
-    /// cost up to 19% more triangles.
+    /// 6.3 (and about 9% more instructions); the bundled patches get at most 39% more
+    /// triangles (most under 20%).
     pub const DEFAULT_MIN_ANGLE: f64 = 20.0;
     /// The default options.
     pub const DEFAULT: TessellateOptions = TessellateOptions {

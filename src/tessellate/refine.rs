@@ -390,7 +390,7 @@ impl<'a> Refiner<'a> {
         kept_count = self.rounds(bad, kept_count)?;
         // The shape test joins the full check: one more pass over the triangles, not two.
         self.shaped = self.min_angle > 0.0;
-        self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
+        self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + quality::SHAPE_BUDGET_MIN;
         self.full = true;
         bad = self.measure_all().0;
         self.rounds(bad, kept_count)?;

@@ -17,14 +17,21 @@
 //!   as the tolerance wants them (the strips along a cylinder's straight direction are right:
 //!   making them round would multiply the count); a sliver on an evenly curved or flat part is
 //!   bad in both and is refined;
+//! - triangles where the error metric is strongly anisotropic (principal scales more than
+//!   [`MIN_METRIC_RATIO`] apart, a cylinder): the plane's isotropic Delaunay refinement cannot
+//!   keep strips once points land among them, so a shape point there would cost hundreds of
+//!   triangles;
 //! - triangles with an edge collapsed to a point (a pole);
-//! - anything beyond a budget of [`SHAPE_BUDGET`] points per triangle the tolerance needed.
+//! - anything beyond a budget of [`SHAPE_BUDGET`] points per triangle the tolerance needed
+//!   (plus [`SHAPE_BUDGET_MIN`]), taken worst angle first: where fixing one sliver keeps making
+//!   the next (Ruppert's cascade, at fine tolerances), the count grows by a quarter at most.
 //!
-//! Measured (default 20 degrees vs 0, every bundled patch): W3 419 -> 431 triangles, smallest
-//! angle 6.3 -> 19.6 degrees, share below 20 degrees 2.1% -> 0.5%; the 10x10 patch with three
-//! loops 244 -> 304, 2.9 -> 18.7, 25% -> 1.3%; the quarter cylinder unchanged (58, its strips
-//! are right). The cost is highest where fixing one sliver makes the next (Ruppert's cascade):
-//! bicubic +12%, island-in-hole +19%; 17.5 degrees costs 2-7% there and leaves 12.4.
+//! Measured (default 20 degrees vs 0, every bundled patch at its default tolerance): W3 419 ->
+//! 431 triangles, smallest angle 6.3 -> 19.6 degrees, share below 20 degrees 2.1% -> 0.5%; the
+//! 10x10 patch with three loops 244 -> 298, 2.9 -> 13.7, 25% -> 2.7%; bilinear 0.4 -> 11.1;
+//! the quarter cylinder unchanged (58: its strips are right). At most +39% triangles
+//! (unclamped-knots 153 -> 213), bicubic +11%, island-in-hole +18%; at a 5x finer tolerance
+//! +26-29% where the budget stops the cascade (W3 +3%).
 
 use std::collections::HashMap;
 
@@ -39,8 +46,12 @@ use super::{BuildFast, Insert, Measure, Refiner};
 pub(crate) const MAX_MIN_ANGLE: f64 = 30.0;
 /// Triangles whose longest 3D edge is shorter than this multiple of the target are left alone.
 pub(super) const MIN_SIZE: f64 = 4.0;
+/// No shape points where the error metric's principal scales differ by more than this ratio.
+pub(super) const MIN_METRIC_RATIO: f64 = 0.25;
 /// Shape points allowed, as a fraction of the kept triangles after the tolerance pass.
-pub(super) const SHAPE_BUDGET: f64 = 0.5;
+pub(super) const SHAPE_BUDGET: f64 = 0.12;
+/// ... plus this many (small meshes have few triangles but their slivers are as visible).
+pub(super) const SHAPE_BUDGET_MIN: usize = 40;
 
 /// The smallest angle (radians) of the 3D triangle `p`.
 pub(super) fn smallest_angle(p: [glam::DVec3; 3]) -> f64 {
@@ -67,7 +78,9 @@ impl Refiner<'_> {
     /// made positive, `size` the diagonal of the control points' box. A flat direction may be as
     /// long as the patch: a strip along a cylinder is well shaped there, a sliver on an evenly
     /// curved or flat surface is not.
-    pub(super) fn metric_angle(&self, tri: [u32; 3]) -> f64 {
+    ///
+    /// Also returns the metric's anisotropy: its smaller principal scale over its larger one.
+    pub(super) fn metric_angle(&self, tri: [u32; 3]) -> (f64, f64) {
         let p = tri.map(|v| self.p3[v as usize]);
         let e1 = (p[1] - p[0]).normalize_or_zero();
         let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
@@ -99,10 +112,10 @@ impl Refiner<'_> {
         let floor = 8.0 * self.target / (self.size * self.size);
         let (s1, s2) = ((l1 + floor).sqrt(), (l2 + floor).sqrt());
         if !(s1.is_finite() && s2.is_finite() && s1 > 0.0 && s2 > 0.0) {
-            return smallest_angle(p);
+            return (smallest_angle(p), 1.0);
         }
         let map = |v: DVec2| glam::DVec3::new(v.dot(u1) * s1, v.dot(u2) * s2, 0.0);
-        smallest_angle(w.map(map))
+        (smallest_angle(w.map(map)), s1.min(s2) / s1.max(s2))
     }
 
     pub(super) fn shape_test(&mut self, mut m: Measure, tri: [u32; 3]) -> Measure {
@@ -125,7 +138,12 @@ impl Refiner<'_> {
         if a2 + b2 - c2 <= 2.0 * self.min_angle.cos() * (a2 * b2).sqrt() {
             return m; // the smallest angle is at least the bound
         }
-        if self.metric_angle(tri) >= self.min_angle {
+        // Well shaped in the error metric; or where the metric is strongly anisotropic (a
+        // cylinder): there the tolerance's strips are the right mesh, and a point inserted among
+        // them makes the isotropic Delaunay refinement undo them (hundreds of triangles where
+        // tens do).
+        let (metric, aspect) = self.metric_angle(tri);
+        if metric >= self.min_angle || aspect < MIN_METRIC_RATIO {
             return m;
         }
         let a = smallest_angle(p);
