@@ -117,6 +117,13 @@ fn json_error(e: &serde_json::Error) -> ParseError {
     }
 }
 
+/// Whether the number literal `lit` overflows `f64`, decided by serde_json's own number parser
+/// (the one that rejected it; exact with `float_roundtrip`). Not `str::parse::<f64>`: that pulls
+/// core's second float parser and its 10 KB power table into the WebAssembly module.
+fn overflows(lit: &str) -> bool {
+    matches!(serde_json::from_str::<f64>(lit), Err(e) if e.to_string().starts_with("number out of range"))
+}
+
 /// Rewrites every number literal outside strings whose value overflows `f64` into a marked string.
 fn mark_overflows(text: &str) -> String {
     let b = text.as_bytes();
@@ -140,7 +147,7 @@ fn mark_overflows(text: &str) -> String {
                 i += 1;
             }
             let lit = &text[start..i];
-            if lit.parse::<f64>().is_ok_and(f64::is_infinite) {
+            if overflows(lit) {
                 out.push_str(&text[copied..start]);
                 out.push('"');
                 out.push_str(OVERFLOW_MARK_JSON);

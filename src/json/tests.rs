@@ -85,3 +85,48 @@ fn round_trip_in_canonical_order() {
     assert!(out.find("\"vknot\"").unwrap() < out.find("\"P\"").unwrap());
     assert_eq!(raw_from_json_str(&out).unwrap().0, raw);
 }
+
+#[test]
+fn overflow_test_agrees_with_std_on_the_boundary_and_random_literals() {
+    // f64::MAX = 1.7976931348623157e308; literals round to infinity from the midpoint between
+    // MAX and 2^1024, 1.797693134862315807937...e308, up.
+    for (lit, over) in [
+        ("1.7976931348623157e308", false),
+        ("1.7976931348623158e308", false),
+        ("1.797693134862315807e308", false),
+        ("1.797693134862315808e308", true),
+        ("1.7976931348623159e308", true),
+        ("-1.7976931348623159e308", true),
+        ("179769313486231580793728971405303415079934132710037826936173778980444968292764750946649017977587207096330286416692887910946555547851940402630657488671505820681908902000708383676273854845817711531764475730270069855571366959622842914819860834936475292719074168444365510704342711559699508093042880177904174497791", false),
+        ("179769313486231580793728971405303415079934132710037826936173778980444968292764750946649017977587207096330286416692887910946555547851940402630657488671505820681908902000708383676273854845817711531764475730270069855571366959622842914819860834936475292719074168444365510704342711559699508093042880177904174497792", true),
+        ("1e308", false),
+        ("1e309", true),
+        ("1E+999", true),
+        ("0.000001e314", false),
+        ("0.00001e314", true),
+        ("1e-400", false),
+        ("0", false),
+        ("-0.0", false),
+    ] {
+        assert_eq!(super::overflows(lit), over, "{lit}");
+        assert_eq!(lit.parse::<f64>().is_ok_and(f64::is_infinite), over, "std disagrees on {lit}");
+    }
+    // Random bit patterns: every finite f64 printed shortest and in full precision does not
+    // overflow; scaled past the top it does, exactly when std says so.
+    let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+    for _ in 0..20_000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = f64::from_bits(x);
+        if !v.is_finite() {
+            continue;
+        }
+        for lit in [format!("{v:e}"), format!("{v:.17e}"), format!("{v}")] {
+            assert!(!super::overflows(&lit), "{lit}");
+        }
+        let (m, e) = format!("{v:e}").split_once('e').map(|(m, e)| (m.to_string(), e.parse::<i32>().unwrap_or(0))).unwrap();
+        let big = format!("{m}e{}", 308 + e.rem_euclid(3));
+        assert_eq!(super::overflows(&big), big.parse::<f64>().is_ok_and(f64::is_infinite), "{big}");
+    }
+}
