@@ -10,10 +10,11 @@
 //! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
 //! (no slivers from insertion order).
 //!
-//! Phases: (1) the tolerance with that cheap measure; (2) the shape test ([`quality`]): kept
-//! triangles below [`TessellateOptions::min_angle`] get off-centres, within its limits; (3) every
-//! kept triangle is also measured at its edges' quarter points, and refinement (tolerance and
-//! shape) resumes where that finds more.
+//! Phases: (1) the tolerance with that cheap measure; (2) every kept triangle is also measured
+//! at its edges' quarter points and given the shape test ([`quality`]: below
+//! [`TessellateOptions::min_angle`], within its limits, it gets an off-centre), and refinement
+//! (tolerance and shape) resumes where that finds more. (A separate shape pass before the full
+//! check costs one more pass over the triangles for the same result.)
 //!
 //! Boundary edges: the loops and range sides were flattened to the target beforehand (bisected
 //! at the curve's `C(t_mid)`, with the same edge criterion this measure applies), so they rarely
@@ -31,7 +32,7 @@ use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
 use spade::{CdtEdge, Triangulation};
 
 use super::cdt::{scaling_for, CdtInput, TrimCdt, TrimVertex};
-use super::sampler::Sampler;
+use crate::sampler::Sampler;
 use super::seed::{seeds, Seeding};
 use super::{TessellateError, TessellateOptions};
 use crate::mesh::Mesh;
@@ -115,7 +116,9 @@ pub(crate) fn run_inner(
     let too_many = |needed: usize| TessellateError::TooManyTriangles { limit: opts.max_triangles, needed };
 
     let mut budget = opts.max_triangles.max(16);
-    let region = TrimRegion::build(patch, &crit, &mut budget);
+    // One power-basis conversion of the surface for flattening and the error measure.
+    let sampler = Sampler::new(surface, target);
+    let region = TrimRegion::build_with(patch, &sampler, &crit, &mut budget);
     if budget == 0 {
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
@@ -140,7 +143,7 @@ pub(crate) fn run_inner(
                 } else {
                     (DVec2::new(ur.min, ks[i]), DVec2::new(ur.max, ks[i]))
                 };
-                let line = flatten_segment(surface, a, b, &crit, &mut budget);
+                let line = flatten_segment(&sampler, a, b, &crit, &mut budget);
                 input.add_polyline(&line.iter().map(|p| p.uv).collect::<Vec<_>>());
             }
             i = j;
@@ -152,7 +155,7 @@ pub(crate) fn run_inner(
             if input.side_is_removed(k, &region) {
                 return vec![corners[k], corners[(k + 1) % 4]];
             }
-            let side = flatten_segment(surface, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
+            let side = flatten_segment(&sampler, corners[k], corners[(k + 1) % 4], &crit, &mut budget);
             side.iter().map(|p| p.uv).collect()
         })
         .collect();
@@ -167,7 +170,7 @@ pub(crate) fn run_inner(
     let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;
 
     let min_angle = opts.min_angle.clamp(0.0, quality::MAX_MIN_ANGLE).to_radians();
-    let mut r = Refiner::new(patch, t, region, target, max_edge, opts.max_triangles);
+    let mut r = Refiner::new(patch, sampler, t, region, target, max_edge, opts.max_triangles);
     r.trim_checked = pre_pass <= 1.0;
     r.tol_uv = tol_uv;
     r.min_angle = min_angle;
@@ -290,14 +293,18 @@ struct Refiner<'a> {
     trim_checked: bool,
     /// The uv tolerance of the trim criteria (parameter units).
     tol_uv: f64,
+    /// The diagonal of the control points' box (model units).
+    size: f64,
     stats: RefineStats,
     kept: Vec<[u32; 3]>,
     max_dev: f64,
 }
 
 impl<'a> Refiner<'a> {
+    #[allow(clippy::too_many_arguments)]
     fn new(
         patch: &'a Patch,
+        sampler: Sampler<'a>,
         t: TrimCdt,
         region: TrimRegion,
         target: f64,
@@ -313,7 +320,7 @@ impl<'a> Refiner<'a> {
         let mut r = Refiner {
             patch,
             surface: patch.surface(),
-            sampler: Sampler::new(patch.surface(), target),
+            sampler,
             region,
             t,
             p3: Vec::with_capacity(2 * n),
@@ -331,6 +338,11 @@ impl<'a> Refiner<'a> {
             loop_edges: None,
             trim_checked: true,
             tol_uv: 0.0,
+            size: {
+                let (lo, hi) = patch.surface().control_bounds();
+                let d = lo.distance(hi);
+                if d > 0.0 && d.is_finite() { d } else { 1.0 }
+            },
             stats: RefineStats::default(),
             kept: Vec::new(),
             max_dev: 0.0,
@@ -376,14 +388,9 @@ impl<'a> Refiner<'a> {
             return Err(self.too_many(kept_count));
         }
         kept_count = self.rounds(bad, kept_count)?;
-        if self.min_angle > 0.0 {
-            // Its own pass: folding it into the full check below saves a pass (~2% of W3's
-            // instructions) but leaves worse slivers (bilinear: 3.6 instead of 11.8 degrees).
-            self.shaped = true;
-            self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
-            bad = self.measure_all().0;
-            kept_count = self.rounds(bad, kept_count)?;
-        }
+        // The shape test joins the full check: one more pass over the triangles, not two.
+        self.shaped = self.min_angle > 0.0;
+        self.shape_budget = (kept_count as f64 * quality::SHAPE_BUDGET) as usize + 8;
         self.full = true;
         bad = self.measure_all().0;
         self.rounds(bad, kept_count)?;
