@@ -1,0 +1,284 @@
+#!/usr/bin/env python3
+"""Measure a mesh of a trimmed NURBS patch the same way whoever made it (ours, OCCT, ...).
+
+Independent of both tessellators: the surface and the trim curves are evaluated here with numpy
+(Cox-de Boor basis functions, The NURBS Book A2.1/A2.2), from the patch JSON (layout D2, Pw and
+trim points homogeneous as D3/the spec say).
+
+Figures (one JSON line on stdout):
+- triangles, vertices, inverted triangles (signed (u, v) area <= 0);
+- dense deviation: over every triangle, a barycentric grid of 16 x 16 steps (153 points), the
+  distance between the linearly interpolated 3D point and S(linearly interpolated uv), max over the
+  mesh, in units of T (1e-3 of the control box diagonal); also the same at the vertices only;
+- boundary: the two-sided 3D distance between the mesh's boundary edges and the exact trimmed
+  edges S(C(t)) (D6 asks for T), in units of T;
+- uv area: the sum of the triangles' (u, v) areas against the exact kept area (outer loop's area
+  minus the holes', each by Green's theorem with Gauss-Legendre quadrature on every knot span of
+  the exact rational curve; for W3 also the closed form quadrilateral minus pi r^2).
+
+Usage: check_mesh.py PATCH.json MESH.json [--grid 16]
+"""
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+
+def find_span(knot, p, n, t):
+    """Span index k (p <= k <= n-1) with knot[k] <= t < knot[k+1]; t at the top uses the last span."""
+    k = np.searchsorted(knot, t, side="right") - 1
+    return np.clip(k, p, n - 1)
+
+
+def basis(knot, p, span, t):
+    """Non-zero basis functions N[span-p..span], shape (len(t), p+1) (The NURBS Book A2.2)."""
+    t = np.asarray(t, dtype=float)
+    m = t.shape[0]
+    N = np.zeros((m, p + 1))
+    N[:, 0] = 1.0
+    left = np.zeros((m, p + 1))
+    right = np.zeros((m, p + 1))
+    for j in range(1, p + 1):
+        left[:, j] = t - knot[span + 1 - j]
+        right[:, j] = knot[span + j] - t
+        saved = np.zeros(m)
+        for r in range(j):
+            den = right[:, r + 1] + left[:, j - r]
+            temp = np.where(den != 0, N[:, r] / np.where(den != 0, den, 1.0), 0.0)
+            N[:, r] = saved + right[:, r + 1] * temp
+            saved = left[:, j - r] * temp
+        N[:, j] = saved
+    return N
+
+
+class Surface:
+    def __init__(self, patch):
+        self.nu, self.nv = patch["nu"], patch["nv"]
+        self.p, self.q = patch["uorder"] - 1, patch["vorder"] - 1
+        self.uk = np.array(patch["uknot"], dtype=float)
+        self.vk = np.array(patch["vknot"], dtype=float)
+        if "Pw" in patch:
+            pw = np.array(patch["Pw"], dtype=float).reshape(self.nv, self.nu, 4)
+        else:
+            p3 = np.array(patch["P"], dtype=float).reshape(self.nv, self.nu, 3)
+            pw = np.concatenate([p3, np.ones((self.nv, self.nu, 1))], axis=2)
+        self.pw = pw  # [row i along v, column j along u, (x, y, z, w) homogeneous as given]
+        self.euclid = pw[..., :3] / pw[..., 3:4] if "Pw" in patch else pw[..., :3]
+
+    def evaluate(self, u, v):
+        u, v = np.asarray(u, float), np.asarray(v, float)
+        su = find_span(self.uk, self.p, self.nu, u)
+        sv = find_span(self.vk, self.q, self.nv, v)
+        Nu = basis(self.uk, self.p, su, u)
+        Nv = basis(self.vk, self.q, sv, v)
+        acc = np.zeros((u.shape[0], 4))
+        for b in range(self.q + 1):
+            row = sv - self.q + b
+            for a in range(self.p + 1):
+                col = su - self.p + a
+                acc += (Nv[:, b] * Nu[:, a])[:, None] * self.pw[row, col]
+        if self.pw.shape[2] == 4 and not np.all(self.pw[..., 3] == 1.0):
+            return acc[:, :3] / acc[:, 3:4]
+        return acc[:, :3]
+
+    def tolerance(self):
+        pts = self.euclid.reshape(-1, 3)
+        d = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0)))
+        return 1e-3 * d if d > 0 and math.isfinite(d) else 1e-3
+
+
+def trim_loops(patch):
+    """Per loop: (sense, [(knot, order, homogeneous points (n, 3), tmin, tmax)])."""
+    out = []
+    c = k = p = 0
+    for loop in range(patch.get("trimcurves.nloops", 0)):
+        curves = []
+        for _ in range(patch["trimcurves.ncurves"][loop]):
+            n, order = patch["trimcurves.n"][c], patch["trimcurves.order"][c]
+            knot = np.array(patch["trimcurves.knot"][k : k + n + order], dtype=float)
+            hp = np.stack(
+                [
+                    np.array(patch["trimcurves.u"][p : p + n], float),
+                    np.array(patch["trimcurves.v"][p : p + n], float),
+                    np.array(patch["trimcurves.w"][p : p + n], float),
+                ],
+                axis=1,
+            )
+            curves.append((knot, order, hp, patch["trimcurves.min"][c], patch["trimcurves.max"][c]))
+            c += 1
+            k += n + order
+            p += n
+        out.append((patch["trimcurves.sense"][loop], curves))
+    return out
+
+
+def curve_eval(knot, order, hp, t):
+    """Point and derivative of a rational curve given homogeneous points (u w, v w, w)."""
+    t = np.asarray(t, float)
+    deg, n = order - 1, hp.shape[0]
+    span = find_span(knot, deg, n, t)
+    N = basis(knot, deg, span, t)
+    # Derivative basis by finite difference of order deg-1 would be messy: use the identity
+    # d/dt N_{i,p} = p (N_{i,p-1}/(k_{i+p}-k_i) - N_{i+1,p-1}/(k_{i+p+1}-k_{i+1})).
+    H = np.zeros((t.shape[0], 3))
+    dH = np.zeros((t.shape[0], 3))
+    if deg >= 1:
+        Nl = basis(knot, deg - 1, span, t)  # N[span-deg+1 .. span] of degree deg-1
+    for a in range(deg + 1):
+        i = span - deg + a
+        H += N[:, a][:, None] * hp[i]
+        # d N_{i,deg}: terms with N_{i,deg-1} (index a-1 in Nl) and N_{i+1,deg-1} (index a in Nl)
+        d = np.zeros(t.shape[0])
+        if a >= 1:
+            den = knot[i + deg] - knot[i]
+            d += np.where(den != 0, Nl[:, a - 1] / np.where(den != 0, den, 1), 0) * deg
+        if a <= deg - 1:
+            den = knot[i + deg + 1] - knot[i + 1]
+            d -= np.where(den != 0, Nl[:, a] / np.where(den != 0, den, 1), 0) * deg
+        dH += d[:, None] * hp[i]
+    w, dw = H[:, 2:3], dH[:, 2:3]
+    pt = H[:, :2] / w
+    dpt = (dH[:, :2] - pt * dw) / w
+    return pt, dpt
+
+
+def loop_area(curves, gauss=24):
+    """Signed area 1/2 * integral (u v' - v u') dt, Gauss-Legendre on every knot span."""
+    xg, wg = np.polynomial.legendre.leggauss(gauss)
+    total = 0.0
+    for knot, order, hp, t0, t1 in curves:
+        breaks = sorted({t0, t1} | {float(x) for x in knot if t0 < x < t1})
+        for a, b in zip(breaks, breaks[1:]):
+            t = 0.5 * (b - a) * xg + 0.5 * (a + b)
+            pt, d = curve_eval(knot, order, hp, t)
+            total += 0.5 * (b - a) * 0.5 * np.sum(wg * (pt[:, 0] * d[:, 1] - pt[:, 1] * d[:, 0]))
+    return total
+
+
+def kept_area(patch):
+    """Exact kept (u, v) area for one sense-0 loop with sense-1 holes inside it (W3's case)."""
+    loops = trim_loops(patch)
+    outer = [cs for s, cs in loops if s == 0]
+    holes = [cs for s, cs in loops if s == 1]
+    if len(outer) != 1:
+        return None
+    return abs(loop_area(outer[0])) - sum(abs(loop_area(h)) for h in holes)
+
+
+def w3_closed_form(patch):
+    """Quadrilateral (shoelace on its 5 points) minus pi r^2 of the rational circle, if W3-shaped."""
+    loops = trim_loops(patch)
+    if len(loops) != 2 or loops[0][1][0][1] != 2 or loops[1][1][0][1] != 3:
+        return None
+    hp = loops[0][1][0][2]
+    quad = hp[:, :2] / hp[:, 2:3]
+    shoelace = 0.5 * abs(np.sum(quad[:-1, 0] * quad[1:, 1] - quad[1:, 0] * quad[:-1, 1]))
+    knot, order, chp, t0, t1 = loops[1][1][0]
+    cp = chp[:, :2] / chp[:, 2:3]
+    centre = 0.5 * (cp[0] + cp[4])
+    r = float(np.linalg.norm(cp[0] - centre))
+    pts, _ = curve_eval(knot, order, chp, np.linspace(t0, t1, 1001))
+    off_circle = float(np.max(np.abs(np.linalg.norm(pts - centre, axis=1) - r)))
+    return {"quad": shoelace, "r": r, "centre": centre.tolist(), "off_circle": off_circle,
+            "kept": shoelace - math.pi * r * r}
+
+
+def seg_distance(points, a, b, chunk=512):
+    """For each point, the distance to the nearest of the segments a[k]-b[k] (3D)."""
+    ab = b - a
+    ll = np.maximum(np.einsum("kd,kd->k", ab, ab), 1e-300)
+    out = np.empty(points.shape[0])
+    for s in range(0, points.shape[0], chunk):
+        p = points[s : s + chunk]
+        t = np.clip(np.einsum("pkd,kd->pk", p[:, None, :] - a[None], ab) / ll, 0.0, 1.0)
+        q = a[None] + t[..., None] * ab[None]
+        out[s : s + chunk] = np.min(np.linalg.norm(p[:, None, :] - q, axis=2), axis=1)
+    return out
+
+
+def boundary_deviation(s, patch, P, I, per_curve=4000, per_edge=16):
+    """Two-sided 3D distance between the mesh's boundary edges (edges of one triangle) and the
+    exact trimmed edges S(C(t)) (a polyline of per_curve points per curve, far finer than T)."""
+    edges = {}
+    for t in I:
+        for x, y in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+            key = (min(x, y), max(x, y))
+            edges[key] = edges.get(key, 0) + 1
+    bnd = np.array([k for k, n in edges.items() if n == 1], int)
+    if bnd.size == 0:
+        return None, None
+    ma, mb = P[bnd[:, 0]], P[bnd[:, 1]]
+    exact = []
+    for _, curves in trim_loops(patch):
+        for knot, order, hp, t0, t1 in curves:
+            uv, _ = curve_eval(knot, order, hp, np.linspace(t0, t1, per_curve))
+            x = s.evaluate(uv[:, 0], uv[:, 1])
+            exact.append((x[:-1], x[1:]))
+    ea = np.concatenate([e[0] for e in exact])
+    eb = np.concatenate([e[1] for e in exact])
+    f = (np.arange(per_edge + 1) / per_edge)[None, :, None]
+    mesh_pts = (ma[:, None] * (1 - f) + mb[:, None] * f).reshape(-1, 3)
+    exact_pts = np.concatenate([ea, eb[-1:]])
+    return float(np.max(seg_distance(mesh_pts, ea, eb))), float(np.max(seg_distance(exact_pts, ma, mb)))
+
+
+def measure(patch, mesh, grid=16):
+    s = Surface(patch)
+    T = s.tolerance()
+    P = np.array(mesh["positions"], float).reshape(-1, 3)
+    UV = np.array(mesh["uvs"], float).reshape(-1, 2)
+    I = np.array(mesh["indices"], int).reshape(-1, 3)
+    a, b, c = (UV[I[:, k]] for k in range(3))
+    signed = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1]))
+    bary = np.array([(i, j, grid - i - j) for i in range(grid + 1) for j in range(grid + 1 - i)], float) / grid
+    worst, worst_at = 0.0, None
+    for start in range(0, I.shape[0], 256):  # chunks keep memory small
+        tri = I[start : start + 256]
+        uvq = np.einsum("gk,tkd->tgd", bary, UV[tri]).reshape(-1, 2)
+        xq = np.einsum("gk,tkd->tgd", bary, P[tri]).reshape(-1, 3)
+        d = np.linalg.norm(xq - s.evaluate(uvq[:, 0], uvq[:, 1]), axis=1)
+        k = int(np.argmax(d))
+        if d[k] > worst:
+            worst, worst_at = float(d[k]), uvq[k].tolist()
+    at_vertices = float(np.max(np.linalg.norm(P - s.evaluate(UV[:, 0], UV[:, 1]), axis=1)))
+    exact = kept_area(patch)
+    mesh_to_edge, edge_to_mesh = boundary_deviation(s, patch, P, I)
+    mesh_area = float(np.sum(signed))
+    out = {
+        "triangles": int(I.shape[0]),
+        "vertices": int(P.shape[0]),
+        "inverted_triangles": int(np.sum(signed <= 0)),
+        "tolerance": T,
+        "dense_deviation_over_T": worst / T,
+        "dense_worst_uv": worst_at,
+        "vertex_deviation_over_T": at_vertices / T,
+        "boundary_mesh_to_exact_edge_over_T": mesh_to_edge / T if mesh_to_edge is not None else None,
+        "boundary_exact_edge_to_mesh_over_T": edge_to_mesh / T if edge_to_mesh is not None else None,
+        "uv_area": mesh_area,
+        "uv_area_abs": float(np.sum(np.abs(signed))),
+        "exact_kept_area": exact,
+        "uv_area_rel_error": (mesh_area - exact) / exact if exact else None,
+    }
+    cf = w3_closed_form(patch)
+    if cf is not None:
+        out["w3_closed_form"] = cf
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("patch")
+    ap.add_argument("mesh")
+    ap.add_argument("--grid", type=int, default=16)
+    a = ap.parse_args()
+    with open(a.patch) as f:
+        patch = json.load(f)
+    with open(a.mesh) as f:
+        mesh = json.load(f)
+    print(json.dumps(measure(patch, mesh, a.grid)))
+
+
+if __name__ == "__main__":
+    main()
