@@ -21,9 +21,16 @@ console.log(JSON.stringify({ bench: 'init', median_ms: initMs[3], min_ms: initMs
 
 const { NurbsPatch } = await import(entry.href);
 
-/** Runs `fn` repeatedly for at least `seconds`, returning the best and median time per run. */
+/** Runs `fn` repeatedly for at least `seconds`, returning the best and median time per run.
+ * Warm-up first: V8 runs a function's first calls in Liftoff (its baseline compiler; no on-stack
+ * replacement for WebAssembly) while TurboFan compiles it in the background, which took the
+ * first 3-5 calls of these workloads (~0.5 s on a loaded 2-core machine; Liftoff code was up to
+ * 10x slower here). `first_ms` reports the very first call, as a user's first call gets it. */
 function time(fn, seconds = 2) {
+  const t0 = performance.now();
   fn();
+  const first = performance.now() - t0;
+  for (let k = 0; performance.now() < t0 + 500 || k < 3; k++) fn();
   const runs = [];
   const end = performance.now() + 1000 * seconds;
   while (performance.now() < end || runs.length < 3) {
@@ -32,7 +39,7 @@ function time(fn, seconds = 2) {
     runs.push(performance.now() - t0);
   }
   runs.sort((a, b) => a - b);
-  return { best_ms: runs[0], median_ms: runs[runs.length >> 1], runs: runs.length };
+  return { best_ms: runs[0], median_ms: runs[runs.length >> 1], runs: runs.length, first_ms: first };
 }
 
 const N = 1000;
