@@ -278,11 +278,12 @@ def main():
     deflection = a.deflection if a.deflection is not None else tol
     surface, face, valid = build_face(patch)
     evaluator_diff = cross_check(patch, surface)
-    walls, cpus = [], []
+    walls, cpus, counts = [], [], set()
     for _ in range(max(1, a.runs)):
         w, c = mesh_once(face, deflection, a.angular)
         walls.append(w)
         cpus.append(c)
+        counts.add(BRep_Tool.Triangulation_s(face, TopLoc_Location()).NbTriangles())
     mesh, reported = extract(surface, face)
     with open(a.output, "w") as f:
         json.dump(mesh, f)
@@ -297,6 +298,7 @@ def main():
                 "triangles": len(mesh["indices"]) // 3,
                 "vertices": len(mesh["positions"]) // 3,
                 "occt_reported_deflection_over_T": reported / tol,
+                "triangles_over_runs": sorted(counts),
                 "runs": len(walls),
                 "median_wall_ms": statistics.median(walls) * 1e3,
                 "median_cpu_ms": statistics.median(cpus) * 1e3,
