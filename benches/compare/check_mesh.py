@@ -17,11 +17,13 @@ Figures (one JSON line on stdout):
   the exact rational curve; for W3 also the closed form quadrilateral minus pi r^2).
 
 Usage: check_mesh.py PATCH.json MESH.json [--grid 16]
+       check_mesh.py --selftest [W3.json]   (checks of this checker against closed forms)
 """
 
 import argparse
 import json
 import math
+import sys
 
 import numpy as np
 
@@ -216,6 +218,8 @@ def boundary_deviation(s, patch, P, I, per_curve=4000, per_edge=16):
             uv, _ = curve_eval(knot, order, hp, np.linspace(t0, t1, per_curve))
             x = s.evaluate(uv[:, 0], uv[:, 1])
             exact.append((x[:-1], x[1:]))
+    if not exact:  # untrimmed: nothing to compare with here
+        return None, None
     ea = np.concatenate([e[0] for e in exact])
     eb = np.concatenate([e[1] for e in exact])
     f = (np.arange(per_edge + 1) / per_edge)[None, :, None]
@@ -267,7 +271,74 @@ def measure(patch, mesh, grid=16):
     return out
 
 
+def selftest(w3_path):
+    """Checks of this checker against closed forms; prints 'N passed, N failed'."""
+    results = []
+
+    def check(name, ok, detail=""):
+        results.append(ok)
+        print(f"{'ok  ' if ok else 'FAIL'} {name} {detail}")
+
+    # 1. z = u v (bilinear.json): two triangles on a diagonal; the error uv - L is 1/4 at its middle.
+    bil = {"nu": 2, "nv": 2, "uorder": 2, "vorder": 2, "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+           "P": [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1]}
+    uv = [0, 0, 1, 0, 0, 1, 1, 1]
+    pos = [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 1]
+    for idx in ([0, 1, 3, 0, 3, 2], [0, 1, 2, 1, 3, 2]):
+        m = measure(bil, {"positions": pos, "uvs": uv, "indices": idx})
+        dev = m["dense_deviation_over_T"] * m["tolerance"]
+        check("bilinear z=uv, 2 triangles: dense deviation 1/4", abs(dev - 0.25) < 1e-12, f"({dev!r})")
+        check("bilinear: uv area 1, no inverted", abs(m["uv_area"] - 1) < 1e-15 and m["inverted_triangles"] == 0)
+    # 2. Linear precision: a bicubic Bezier with control points (j/3, i/3, 0) is S(u, v) = (u, v, 0).
+    P = [c for i in range(4) for j in range(4) for c in (j / 3, i / 3, 0.0)]
+    cub = {"nu": 4, "nv": 4, "uorder": 4, "vorder": 4, "uknot": [0] * 4 + [1] * 4, "vknot": [0] * 4 + [1] * 4, "P": P}
+    rng = np.random.default_rng(7)
+    u, v = rng.uniform(0, 1, 500), rng.uniform(0, 1, 500)
+    err = np.max(np.abs(Surface(cub).evaluate(u, v) - np.stack([u, v, 0 * u], axis=1)))
+    check("bicubic linear precision S(u,v) = (u,v,0)", err < 1e-14, f"({err:.1e})")
+    # 3. Rational (Pw homogeneous, D3): a quarter circle x w, y w, w extruded along z lies on x^2+y^2=1.
+    h = math.sqrt(0.5)
+    arc = [(1, 0, 1), (h, h, h), (0, 1, 1)]  # (x w, y w, w)
+    Pw = [c for z in (0.0, 2.0) for (xw, yw, w) in arc for c in (xw, yw, z * w, w)]
+    cyl = {"nu": 3, "nv": 2, "uorder": 3, "vorder": 2, "uknot": [0, 0, 0, 1, 1, 1], "vknot": [0, 0, 1, 1], "Pw": Pw}
+    x = Surface(cyl).evaluate(u, v)
+    err = np.max(np.abs(np.hypot(x[:, 0], x[:, 1]) - 1)) + np.max(np.abs(x[:, 2] - 2 * v))
+    check("rational quarter cylinder on x^2+y^2=1, z=2v", err < 1e-14, f"({err:.1e})")
+    # 4. Trimmed plane: a degree-1 square loop [0.25, 0.75]^2 (sense 0); a mesh of the square shrunk
+    #    by d on each side: mesh -> edge d, edge -> mesh d sqrt2 (corners), area (0.5 - 2d)^2.
+    plane = {"nu": 2, "nv": 2, "uorder": 2, "vorder": 2, "uknot": [0, 0, 1, 1], "vknot": [0, 0, 1, 1],
+             "P": [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0], "trimcurves.nloops": 1, "trimcurves.ncurves": [1],
+             "trimcurves.n": [5], "trimcurves.order": [2], "trimcurves.knot": [0, 0, 1, 2, 3, 4, 4],
+             "trimcurves.min": [0], "trimcurves.max": [4], "trimcurves.u": [0.25, 0.75, 0.75, 0.25, 0.25],
+             "trimcurves.v": [0.25, 0.25, 0.75, 0.75, 0.25], "trimcurves.w": [1] * 5, "trimcurves.sense": [0]}
+    d = 0.01
+    lo, hi = 0.25 + d, 0.75 - d
+    sq = [lo, lo, hi, lo, hi, hi, lo, hi]
+    m = measure(plane, {"positions": [c for k in range(4) for c in (sq[2 * k], sq[2 * k + 1], 0)],
+                        "uvs": sq, "indices": [0, 1, 2, 0, 2, 3]})
+    T = m["tolerance"]
+    check("trimmed plane: mesh -> exact edge = d", abs(m["boundary_mesh_to_exact_edge_over_T"] * T - d) < 1e-12)
+    check("trimmed plane: exact edge -> mesh = d sqrt2",
+          abs(m["boundary_exact_edge_to_mesh_over_T"] * T - d * math.sqrt(2)) < 1e-12)
+    check("trimmed plane: exact kept area 1/4", abs(m["exact_kept_area"] - 0.25) < 1e-15)
+    check("trimmed plane: uv area (0.5-2d)^2", abs(m["uv_area"] - (0.5 - 2 * d) ** 2) < 1e-15)
+    # 5. W3: Green's theorem on the exact loops = quadrilateral - pi r^2; the circle is one.
+    with open(w3_path) as f:
+        w3 = json.load(f)
+    cf = w3_closed_form(w3)
+    check("W3 kept area: quadrature = closed form", abs(kept_area(w3) - cf["kept"]) < 1e-12,
+          f"({kept_area(w3) - cf['kept']:.1e})")
+    check("W3 hole is a circle of radius 0.22 about (0.52, 0.47)",
+          cf["off_circle"] < 1e-12 and abs(cf["r"] - 0.22) < 1e-12 and np.allclose(cf["centre"], [0.52, 0.47]))
+    failed = results.count(False)
+    print(f"{len(results) - failed} passed, {failed} failed")
+    return failed == 0
+
+
 def main():
+    if len(sys.argv) >= 2 and sys.argv[1] == "--selftest":
+        w3 = sys.argv[2] if len(sys.argv) > 2 else "examples/patches/w3-trimmed-8x8.json"
+        sys.exit(0 if selftest(w3) else 1)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("patch")
     ap.add_argument("mesh")

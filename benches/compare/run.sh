@@ -9,4 +9,5 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import OCP, numpy" 2>/dev
     nice .venv/bin/pip install -q "cadquery-ocp-novtk==8.0.1.1.0" numpy
 fi
 nice cargo build --release --bin nurbs-patch
+nice .venv/bin/python benches/compare/check_mesh.py --selftest
 nice .venv/bin/python benches/compare/compare_w3.py "$@"
