@@ -605,14 +605,31 @@ impl<'a> Refiner<'a> {
         let split = |k: usize| Insert::Split(tri[k], tri[(k + 1) % 3]);
         // Where to insert: a constraint edge over the target is split (on its curve); else the
         // worst interior edge midpoint, or the centroid.
-        if worst_con.0 > self.target {
+        // A constraint edge that is the triangle's worst sample is split too when the triangle is
+        // bad only through the quadratic model (which can reach 1.25 times the largest edge
+        // error): an interior point would leave that edge, and the model, as they are.
+        if worst_con.0 > self.target || (err > self.target && worst_con.0 > worst_edge.0.max(ec)) {
             return m(Some(split(worst_con.1)));
         }
         if too_long && err <= self.target {
             let k = longest.1;
             return m(Some(if con[k] { split(k) } else { Insert::At(0.5 * (uv[k] + uv[(k + 1) % 3])) }));
         }
-        m(Some(Insert::At(if worst_edge.0 > ec { worst_edge.1 } else { cuv })))
+        let at = if worst_edge.0 > ec { worst_edge.1 } else { cuv };
+        // A point inside the diametral circle of one of the triangle's constraint edges (a sliver
+        // hugging a boundary: its interior edges run along it) splits that edge instead, as in
+        // Ruppert's algorithm; otherwise interior points could keep converging onto a boundary
+        // edge whose own midpoint sample happens to pass.
+        let pa = self.t.scaling.to_plane(at);
+        for k in 0..3 {
+            let (a, b) = (pl[k], pl[(k + 1) % 3]);
+            let mid = ((a.x + b.x) * 0.5, (a.y + b.y) * 0.5);
+            let r2 = ((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y)) * 0.25;
+            if con[k] && (pa.x - mid.0).powi(2) + (pa.y - mid.1).powi(2) < r2 {
+                return m(Some(split(k)));
+            }
+        }
+        m(Some(Insert::At(at)))
     }
 
     /// Adds the error at the quarter points of the triangle's edges (cached per edge; for loop

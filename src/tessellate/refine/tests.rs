@@ -77,8 +77,10 @@ fn trim_gap(patch: &Patch, region: &TrimRegion) -> f64 {
     worst
 }
 
-/// Meshes with the boundary pre-pass `coarse` times the target and checks the result.
-fn coarse(patch: &Patch, coarse: f64) -> (Mesh, TrimRegion, RefineStats, f64) {
+/// Meshes with the boundary pre-pass `coarse` times the target and checks the result. With
+/// `crossings`, boundary vertices may also be where loops cross (on a loop polyline, not a loop
+/// point).
+fn coarse_with(patch: &Patch, coarse: f64, crossings: bool) -> (Mesh, TrimRegion, RefineStats, f64) {
     let t = default_tolerance(patch.surface());
     let (mesh, region, stats) = run_inner(patch, t, &TessellateOptions::DEFAULT, coarse).expect("meshes");
     assert!(mesh.check().is_empty(), "{:?}", mesh.check());
@@ -116,7 +118,15 @@ fn coarse(patch: &Patch, coarse: f64) -> (Mesh, TrimRegion, RefineStats, f64) {
             for v in [a, b] {
                 let uv = mesh.uvs[v as usize];
                 let side = uv[0] == ur.min || uv[0] == ur.max || uv[1] == vr.min || uv[1] == vr.max;
-                assert!(side || on_loops.contains(&[uv[0].to_bits(), uv[1].to_bits()]), "boundary vertex {uv:?} off the trim");
+                let p = DVec2::from(uv);
+                let on_polyline = || {
+                    region.loops().iter().any(|l| {
+                        let n = l.points.len();
+                        (0..n).any(|k| crate::trim::dist_to_segment2(p, l.points[k], l.points[(k + 1) % n]) <= 1e-12)
+                    })
+                };
+                let on = on_loops.contains(&[uv[0].to_bits(), uv[1].to_bits()]) || (crossings && on_polyline());
+                assert!(side || on, "boundary vertex {uv:?} off the trim");
             }
         }
     }
@@ -126,6 +136,10 @@ fn coarse(patch: &Patch, coarse: f64) -> (Mesh, TrimRegion, RefineStats, f64) {
         assert!(region.contains((c[0] + c[1] + c[2]) / 3.0));
     }
     (mesh, region, stats, t)
+}
+
+fn coarse(patch: &Patch, coarse: f64) -> (Mesh, TrimRegion, RefineStats, f64) {
+    coarse_with(patch, coarse, false)
 }
 
 #[test]
@@ -258,4 +272,23 @@ fn smallest_angle_bound_holds_where_promised() {
     assert!(promised + 2 >= names.len(), "the budget ran out on {} patches", names.len() - promised);
     // The slivers are mostly gone.
     assert!(below * 2 < below_off, "{below} triangles below the bound, {below_off} without it");
+}
+
+#[test]
+fn every_example_with_a_coarse_boundary_pre_pass() {
+    // Loops crossing each other and the range sides, islands, creases...: with the boundary
+    // flattened 10x coarser than the target, refinement still gives a clean mesh within the
+    // tolerance, boundary vertices on their curves (or where loops cross), no centroid removed.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".json"))
+        .collect();
+    names.sort();
+    let mut splits = 0;
+    for name in &names {
+        splits += coarse_with(&example(name), 10.0, true).2.splits;
+    }
+    assert!(splits > 0);
 }
