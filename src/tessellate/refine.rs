@@ -164,7 +164,7 @@ pub(crate) fn run_inner(
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
     let scaling = scaling_for(surface);
-    let seeding = Seeding { surface, region: &region, scaling, target, max_edge };
+    let seeding = Seeding { surface, sampler: &sampler, region: &region, scaling, target, max_edge };
     let seeds = seeds(&seeding, input.segments(), opts.max_triangles / 2)
         .map_err(|n| too_many(n.saturating_mul(2)))?;
     let t = input.triangulate(scaling, &seeds).map_err(|detail| TessellateError::Internal { detail })?;
@@ -176,7 +176,7 @@ pub(crate) fn run_inner(
     r.min_angle = min_angle;
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
-    let (t, kept, max_dev, region, stats) = (r.t, r.kept, r.max_dev, r.region, r.stats);
+    let (t, kept, max_dev, region, stats, sampler) = (r.t, r.kept, r.max_dev, r.region, r.stats, r.sampler);
     let p3 = r.p3;
     // Extract the mesh.
     let mut remap = vec![u32::MAX; p3.len()];
@@ -188,9 +188,17 @@ pub(crate) fn run_inner(
             if remap[v] == u32::MAX {
                 remap[v] = mesh.positions.len() as u32;
                 let uv = verts[v].clamp(DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
-                let sp = surface.evaluate_unchecked(uv.x, uv.y);
-                mesh.positions.push(sp.point.to_array());
-                mesh.normals.push(sp.normal.to_array());
+                // The vertex's exact point, and its normal from the sampler's partials where they
+                // are well apart (the exact limit normal at degenerate points).
+                let (point, normal) = match sampler.normal(uv) {
+                    Some(n) => (p3[v], n),
+                    _ => {
+                        let sp = surface.evaluate_unchecked(uv.x, uv.y);
+                        (sp.point, sp.normal)
+                    }
+                };
+                mesh.positions.push(point.to_array());
+                mesh.normals.push(normal.to_array());
                 mesh.uvs.push(uv.to_array());
             }
             mesh.indices.push(remap[v]);
