@@ -85,14 +85,15 @@ def main():
           f"load before {' '.join(load_before)}, after {' '.join(load_after)} (nproc {os.cpu_count()})")
     print()
     print("| mesher | triangles | dense dev / T | boundary dev / T | uv area rel. error | "
-          "median wall ms | median CPU ms |")
+          "wall ms, median / min | CPU ms, median / min |")
     print("|---|---:|---:|---:|---:|---:|---:|")
     for label, m, t in rows:
         cpu = t.get("median_cpu_ms")
+        cpu_text = "n/a" if cpu is None else f"{cpu:.2f} / {t['min_cpu_ms']:.2f}"
         print(f"| {label} | {m['triangles']} | {m['dense_deviation_over_T']:.3f} | "
               f"{max(m['boundary_mesh_to_exact_edge_over_T'], m['boundary_exact_edge_to_mesh_over_T']):.3f} | "
-              f"{m['uv_area_rel_error']:+.2e} | {t['median_wall_ms']:.2f} | "
-              f"{'n/a' if cpu is None else f'{cpu:.2f}'} |")
+              f"{m['uv_area_rel_error']:+.2e} | {t['median_wall_ms']:.2f} / {t['min_wall_ms']:.2f} | "
+              f"{cpu_text} |")
     extra = [(label, t) for label, _, t in rows if "occt_reported_deflection_over_T" in t]
     print()
     for label, t in extra:
