@@ -80,9 +80,9 @@ impl TessellateOptions {
     /// tolerance, so that the error between the measured points stays within it.
     pub const SAFETY: f64 = 0.9;
     /// Default [`TessellateOptions::min_angle`], in degrees. Measured on the bundled patches:
-    /// W3 gets 12 more triangles (419 -> 431) and a smallest angle of 19.6 degrees instead of
-    /// 6.3 (and about 9% more instructions); the bundled patches get at most 39% more
-    /// triangles (most under 20%).
+    /// W3 gets 5 more triangles (416 -> 421) and a smallest angle of 18.5 degrees instead of
+    /// 12.1 (about 4% more instructions); the bundled patches get at most 38% more triangles
+    /// (most under 15%).
     pub const DEFAULT_MIN_ANGLE: f64 = 20.0;
     /// The default options.
     pub const DEFAULT: TessellateOptions = TessellateOptions {

@@ -6,7 +6,9 @@
 //! edge and per triangle, since a triangle's error depends only on its vertices). Triangles
 //! above `SAFETY * tolerance` (or with a 3D edge longer than `max_edge`) propose a point: the
 //! midpoint of their worst interior edge (splitting it, so both neighbours improve) or their
-//! centroid. Proposals are taken worst first, at most one per vertex neighbourhood per round,
+//! centroid; a proposal inside the diametral circle of one of the triangle's constraint edges
+//! splits that edge instead (Ruppert's encroachment rule: otherwise slivers hugging a boundary
+//! can keep drawing points onto it). Proposals are taken worst first, at most one per vertex neighbourhood per round,
 //! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
 //! (no slivers from insertion order).
 //!

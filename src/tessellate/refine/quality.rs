@@ -26,12 +26,13 @@
 //!   (plus [`SHAPE_BUDGET_MIN`]), taken worst angle first: where fixing one sliver keeps making
 //!   the next (Ruppert's cascade, at fine tolerances), the count grows by a quarter at most.
 //!
-//! Measured (default 20 degrees vs 0, every bundled patch at its default tolerance): W3 419 ->
-//! 431 triangles, smallest angle 6.3 -> 19.6 degrees, share below 20 degrees 2.1% -> 0.5%; the
-//! 10x10 patch with three loops 244 -> 298, 2.9 -> 13.7, 25% -> 2.7%; bilinear 0.4 -> 11.1;
-//! the quarter cylinder unchanged (58: its strips are right). At most +39% triangles
-//! (unclamped-knots 153 -> 213), bicubic +11%, island-in-hole +18%; at a 5x finer tolerance
-//! +26-29% where the budget stops the cascade (W3 +3%).
+//! Measured (default 20 degrees vs 0, every bundled patch at its default tolerance; both with
+//! the encroachment rule of [`measure`](Refiner::measure)): W3 416 -> 421 triangles, smallest
+//! angle 12.1 -> 18.5 degrees, share below 20 degrees 1.2% -> 0.5%; the 10x10 patch with three
+//! loops 244 -> 286, 8.1 -> 13.7, 21.7% -> 2.1%; bilinear 1.3 -> 14.7; bicubic 1067 -> 1159,
+//! 11.2 -> 18.9; the quarter cylinder unchanged (58: its strips are right). At most +38%
+//! triangles (unclamped-knots 152 -> 209), most under +15%; at a 5x finer tolerance +26-28%
+//! where the budget stops Ruppert's cascade (W3 +2%).
 
 use std::collections::HashMap;
 
