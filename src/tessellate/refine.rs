@@ -8,9 +8,9 @@
 //! midpoint of their worst interior edge (splitting it, so both neighbours improve) or their
 //! centroid; a proposal inside the diametral circle of one of the triangle's constraint edges
 //! splits that edge instead (Ruppert's encroachment rule: otherwise slivers hugging a boundary
-//! can keep drawing points onto it). Proposals are taken worst first, at most one per vertex neighbourhood per round,
-//! and inserted into the CDT, which keeps the triangulation Delaunay in the metric-scaled plane
-//! (no slivers from insertion order).
+//! can keep drawing points onto it). Proposals are taken worst first, at most one per vertex
+//! neighbourhood per round, and inserted into the CDT, which keeps the triangulation Delaunay in
+//! the metric-scaled plane (no slivers from insertion order).
 //!
 //! Phases: (1) the tolerance with that cheap measure; (2) every kept triangle is also measured
 //! at its edges' quarter points and given the shape test ([`quality`]: below

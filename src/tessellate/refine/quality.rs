@@ -1,8 +1,8 @@
 //! Shape refinement: no needle or cap slivers where a few more points fix them.
 //!
-//! Once the tolerance is met (with the full check), a kept triangle whose smallest **3D** angle is below
-//! [`TessellateOptions::min_angle`](crate::TessellateOptions::min_angle) gets a point at its
-//! off-centre (Üngör): on the bisector of its shortest edge, at the distance where that edge
+//! Once the tolerance is met (from the full check on), a kept triangle whose smallest **3D**
+//! angle is below [`TessellateOptions::min_angle`](crate::TessellateOptions::min_angle) gets a
+//! point at its off-centre (Üngör): on the bisector of its shortest edge, at the distance where that edge
 //! would see the bound, or its circumcentre when that is closer; computed in the CDT's scaled
 //! plane, where insertion keeps the triangulation Delaunay. As in Ruppert's algorithm, a point
 //! that would land across a constraint, or inside the diametral circle of a constraint edge of
@@ -17,14 +17,14 @@
 //!   as the tolerance wants them (the strips along a cylinder's straight direction are right:
 //!   making them round would multiply the count); a sliver on an evenly curved or flat part is
 //!   bad in both and is refined;
-//! - triangles where the error metric is strongly anisotropic (principal scales more than
-//!   [`MIN_METRIC_RATIO`] apart, a cylinder): the plane's isotropic Delaunay refinement cannot
+//! - triangles where the error metric is strongly anisotropic (the ratio of its principal
+//!   scales below [`MIN_METRIC_RATIO`], a cylinder): the plane's isotropic Delaunay refinement cannot
 //!   keep strips once points land among them, so a shape point there would cost hundreds of
 //!   triangles;
 //! - triangles with an edge collapsed to a point (a pole);
 //! - anything beyond a budget of [`SHAPE_BUDGET`] points per triangle the tolerance needed
 //!   (plus [`SHAPE_BUDGET_MIN`]), taken worst angle first: where fixing one sliver keeps making
-//!   the next (Ruppert's cascade, at fine tolerances), the count grows by a quarter at most.
+//!   the next (Ruppert's cascade, at fine tolerances), the count grows by about a quarter.
 //!
 //! Measured (default 20 degrees vs 0, every bundled patch at its default tolerance; both with
 //! the encroachment rule of [`measure`](Refiner::measure)): W3 416 -> 421 triangles, smallest
