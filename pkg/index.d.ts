@@ -126,6 +126,11 @@ export interface TessellateOptions {
   /** Upper bound on the triangle count, an integer in 1..=4194304 (default 2000000); an `Error`
    * naming `maxTriangles` when the tolerance needs more. */
   maxTriangles?: number;
+  /** Smallest 3D angle in degrees that refinement aims for once the tolerance is met, where the
+   * tolerance allows (long strips a curved surface wants, and tiny triangles, are left alone);
+   * clamped to 0..=30, default 20; 0 turns it off (fewest triangles). An `Error` naming
+   * `minAngle` when not a finite number. */
+  minAngle?: number;
 }
 
 /** The result of {@link NurbsPatch.tessellate}. Triangles wind counter-clockwise in (u, v);
@@ -195,8 +200,8 @@ export class NurbsPatch {
   evaluateGrid(us: NumberArray, vs: NumberArray, options?: GridOptions): Grid;
   /**
    * Triangulates the trimmed patch to the tolerance.
-   * @throws {NurbsPatchError} naming the option (`tolerance`, `maxEdge`, `maxTriangles`, or an
-   * unknown key).
+   * @throws {NurbsPatchError} naming the option (`tolerance`, `maxEdge`, `maxTriangles`,
+   * `minAngle`, or an unknown key).
    */
   tessellate(options?: TessellateOptions): Mesh;
   /**

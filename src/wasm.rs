@@ -318,13 +318,15 @@ fn invalid_args(errors: &[ValidationError]) -> JsValue {
 /// mesh plus its triangulation needs a few hundred bytes per triangle.
 pub const MAX_TRIANGLES: usize = 1 << 22;
 
-/// Reads `{tolerance?, maxEdge?, maxTriangles?}` (or `undefined`); unknown keys are errors.
+/// Reads `{tolerance?, maxEdge?, maxTriangles?, minAngle?}` (or `undefined`); unknown keys are
+/// errors.
 fn tessellate_options(options: &JsValue) -> Result<TessellateOptions, JsValue> {
     let mut out = TessellateOptions::default();
-    for (key, val) in option_entries(options, &["tolerance", "maxEdge", "maxTriangles"])? {
+    for (key, val) in option_entries(options, &["tolerance", "maxEdge", "maxTriangles", "minAngle"])? {
         match key.as_str() {
             "tolerance" => out.tolerance = Some(option_number(&key, &val)?),
             "maxEdge" => out.max_edge = Some(option_number(&key, &val)?),
+            "minAngle" => out.min_angle = option_number(&key, &val)?,
             _ => {
                 let n = option_number(&key, &val)?;
                 if !(n >= 1.0 && n.fract() == 0.0 && n <= MAX_TRIANGLES as f64) {
@@ -388,10 +390,15 @@ fn tessellate_error(e: &TessellateError) -> JsValue {
     let (attr, kind) = match e {
         TessellateError::BadTolerance { .. } => ("tolerance", "BadTolerance"),
         TessellateError::BadMaxEdge { .. } => ("maxEdge", "BadMaxEdge"),
+        TessellateError::BadMinAngle { .. } => ("minAngle", "BadMinAngle"),
         TessellateError::TooManyTriangles { .. } => ("maxTriangles", "TooManyTriangles"),
         _ => ("tessellate", "Internal"),
     };
-    let msg = e.to_string().replacen("max_edge:", "maxEdge:", 1).replacen("max_triangles:", "maxTriangles:", 1);
+    let msg = e
+        .to_string()
+        .replacen("max_edge:", "maxEdge:", 1)
+        .replacen("max_triangles:", "maxTriangles:", 1)
+        .replacen("min_angle:", "minAngle:", 1);
     simple_error(Some(attr), kind, &msg)
 }
 

@@ -57,4 +57,19 @@ fn errors_exit_1() {
     let budget = bin().args(["mesh", &example("bicubic.json"), "--tolerance", "1e-9", "--max-triangles", "100", "-o", "-"]).output().unwrap();
     assert_eq!(budget.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&budget.stderr).contains("max_triangles"));
+    let angle = bin().args(["mesh", &example("bicubic.json"), "--min-angle", "NaN", "-o", "-"]).output().unwrap();
+    assert_eq!(angle.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&angle.stderr).contains("min_angle"));
+}
+
+#[test]
+fn min_angle_zero_turns_shape_refinement_off() {
+    let count = |deg: &str| {
+        let out = bin().args(["mesh", &example("bilinear.json"), "--min-angle", deg, "--format", "json", "-o", "-"]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["indices"].as_array().unwrap().len() / 3
+    };
+    // bilinear.json: 398 triangles with the bound off, 483 with the default 20 degrees.
+    assert!(count("0") < count("20"));
 }

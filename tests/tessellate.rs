@@ -164,6 +164,11 @@ fn bad_options_are_errors_naming_the_option() {
     }
     let e = tessellate(&p, &TessellateOptions::DEFAULT.with_max_edge(f64::NAN)).unwrap_err();
     assert!(e.to_string().starts_with("max_edge"), "{e}");
+    for a in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let e = nurbs_patch::tessellate::tessellate_with_region(&p, &TessellateOptions::DEFAULT.with_min_angle(a)).unwrap_err();
+        assert!(matches!(e, TessellateError::BadMinAngle { .. }), "{e}");
+        assert!(e.to_string().starts_with("min_angle"), "{e}");
+    }
     let e = tessellate(&p, &TessellateOptions::DEFAULT.with_tolerance(1e-9).with_max_triangles(1000)).unwrap_err();
     assert!(matches!(e, TessellateError::TooManyTriangles { limit: 1000, .. }), "{e}");
     assert!(e.to_string().starts_with("max_triangles"));

@@ -96,6 +96,34 @@ test('tessellate without options uses the default tolerance', () => {
   assert.ok(NurbsPatch.fromJSON(bilinear()).tessellate({}).tolerance > 0);
 });
 
+test('minAngle: 0 turns shape refinement off, the default bounds slivers at no cost in tolerance', () => {
+  const p = NurbsPatch.fromJSON(bilinear());
+  const smallest = (m) => {
+    let min = 180;
+    for (let t = 0; t < m.indices.length; t += 3) {
+      const q = [0, 1, 2].map((k) => Array.from(m.positions64.subarray(3 * m.indices[t + k], 3 * m.indices[t + k] + 3)));
+      for (let k = 0; k < 3; k++) {
+        const [a, b, c] = [q[k], q[(k + 1) % 3], q[(k + 2) % 3]];
+        const u = b.map((x, i) => x - a[i]);
+        const v = c.map((x, i) => x - a[i]);
+        const dot = u.reduce((s, x, i) => s + x * v[i], 0);
+        const len = Math.hypot(...u) * Math.hypot(...v);
+        min = Math.min(min, (Math.acos(Math.max(-1, Math.min(1, dot / len))) * 180) / Math.PI);
+      }
+    }
+    return min;
+  };
+  const off = p.tessellate({ tolerance: 0.002, minAngle: 0 });
+  const on = p.tessellate({ tolerance: 0.002 });
+  checkShape(off);
+  checkShape(on);
+  assert.ok(on.maxDeviation <= 0.002 && off.maxDeviation <= 0.002);
+  assert.ok(off.indices.length <= on.indices.length, `${off.indices.length} vs ${on.indices.length}`);
+  assert.ok(smallest(on) > smallest(off), `${smallest(on)} vs ${smallest(off)}`);
+  // Out-of-range finite values are clamped to 0..=30 (documented), not errors.
+  assert.equal(p.tessellate({ tolerance: 0.002, minAngle: -5 }).indices.length, off.indices.length);
+});
+
 test('bad tessellate options are Errors naming the option; the module keeps working', () => {
   const p = NurbsPatch.fromJSON(bilinear());
   const cases = [
@@ -111,6 +139,9 @@ test('bad tessellate options are Errors naming the option; the module keeps work
     [{ maxTriangles: 1.5 }, 'maxTriangles'],
     [{ maxTriangles: 1e12 }, 'maxTriangles'],
     [{ tolerance: 1e-9, maxTriangles: 50 }, 'maxTriangles'],
+    [{ minAngle: NaN }, 'minAngle'],
+    [{ minAngle: Infinity }, 'minAngle'],
+    [{ minAngle: '20' }, 'minAngle'],
     [{ tolerence: 0.1 }, 'tolerence'],
     [{ max_edge: 0.1 }, 'max_edge'],
     [5, 'options'],

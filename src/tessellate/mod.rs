@@ -67,8 +67,10 @@ pub struct TessellateOptions {
     /// direction of low curvature, as the tolerance wants: e.g. the long strips along a
     /// cylinder), where that metric is strongly anisotropic (points among the strips of a
     /// cylinder make Delaunay refinement undo them), or the shape budget (about one point
-    /// per eight triangles the tolerance needed, worst angles first) is spent; so the bound holds where the tolerance allows, not everywhere. Clamped to
-    /// `[0, 30]`; 0 turns shape refinement off (fewest triangles). Default
+    /// per eight triangles the tolerance needed, worst angles first) is spent; so the bound
+    /// holds where the tolerance allows, not everywhere. Clamped to `[0, 30]`; 0 turns shape
+    /// refinement off (fewest triangles); NaN or infinite is
+    /// [`TessellateError::BadMinAngle`]. Default
     /// [`TessellateOptions::DEFAULT_MIN_ANGLE`].
     pub min_angle: f64,
 }
@@ -138,6 +140,11 @@ pub enum TessellateError {
         /// The value given.
         value: f64,
     },
+    /// The smallest angle is NaN or infinite.
+    BadMinAngle {
+        /// The value given.
+        value: f64,
+    },
     /// Reaching the tolerance needs more triangles than the budget allows.
     TooManyTriangles {
         /// The budget ([`TessellateOptions::max_triangles`]).
@@ -160,6 +167,9 @@ impl fmt::Display for TessellateError {
             }
             TessellateError::BadMaxEdge { value } => {
                 write!(f, "max_edge: must be a finite number > 0, got {value}")
+            }
+            TessellateError::BadMinAngle { value } => {
+                write!(f, "min_angle: must be a finite number of degrees (0..=30; 0 is off), got {value}")
             }
             TessellateError::TooManyTriangles { limit, needed } => write!(
                 f,
@@ -197,6 +207,11 @@ impl std::error::Error for TessellateError {}
 /// # Ok(()) }
 /// ```
 pub fn tessellate(patch: &Patch, options: &TessellateOptions) -> Result<Mesh, TessellateError> {
+    refine::run(patch, checked_tolerance(patch, options)?, options)
+}
+
+/// The tolerance the options give for `patch`, after checking every option.
+fn checked_tolerance(patch: &Patch, options: &TessellateOptions) -> Result<f64, TessellateError> {
     let tolerance = match options.tolerance {
         None => default_tolerance(patch.surface()),
         Some(t) if t.is_finite() && t > 0.0 => t,
@@ -207,7 +222,10 @@ pub fn tessellate(patch: &Patch, options: &TessellateOptions) -> Result<Mesh, Te
             return Err(TessellateError::BadMaxEdge { value: l });
         }
     }
-    refine::run(patch, tolerance, options)
+    if !options.min_angle.is_finite() {
+        return Err(TessellateError::BadMinAngle { value: options.min_angle });
+    }
+    Ok(tolerance)
 }
 
 /// Tessellates and also returns the trim region it used (for callers that draw or classify
@@ -219,15 +237,5 @@ pub fn tessellate_with_region(
     patch: &Patch,
     options: &TessellateOptions,
 ) -> Result<(Mesh, TrimRegion), TessellateError> {
-    let tolerance = match options.tolerance {
-        None => default_tolerance(patch.surface()),
-        Some(t) if t.is_finite() && t > 0.0 => t,
-        Some(t) => return Err(TessellateError::BadTolerance { value: t }),
-    };
-    if let Some(l) = options.max_edge {
-        if !(l.is_finite() && l > 0.0) {
-            return Err(TessellateError::BadMaxEdge { value: l });
-        }
-    }
-    refine::run_with_region(patch, tolerance, options)
+    refine::run_with_region(patch, checked_tolerance(patch, options)?, options)
 }

@@ -1,4 +1,4 @@
-//! `nurbs-patch mesh PATCH.json [--tolerance T] [--max-edge L] [--max-triangles N]
+//! `nurbs-patch mesh PATCH.json [--tolerance T] [--max-edge L] [--max-triangles N] [--min-angle DEG]
 //! [--format json|obj|glb|stl] -o OUT`
 
 use std::io::Write;
@@ -22,6 +22,10 @@ pub struct Args {
     /// Longest allowed triangle edge in 3D, in model units.
     #[arg(long = "max-edge", allow_negative_numbers = true)]
     max_edge: Option<f64>,
+    /// Smallest 3D angle (degrees, 0..=30) refinement aims for where the tolerance allows; 0
+    /// turns shape refinement off (fewest triangles).
+    #[arg(long = "min-angle", allow_negative_numbers = true, default_value_t = TessellateOptions::DEFAULT_MIN_ANGLE)]
+    min_angle: f64,
     /// Fail instead of making more triangles than this.
     #[arg(long = "max-triangles", default_value_t = TessellateOptions::DEFAULT_MAX_TRIANGLES)]
     max_triangles: usize,
@@ -61,7 +65,7 @@ pub fn run(args: Args) -> ExitCode {
         Ok(p) => p,
         Err(code) => return code,
     };
-    let mut opts = TessellateOptions::DEFAULT.with_max_triangles(args.max_triangles);
+    let mut opts = TessellateOptions::DEFAULT.with_max_triangles(args.max_triangles).with_min_angle(args.min_angle);
     if let Some(t) = args.tolerance {
         opts = opts.with_tolerance(t);
     }
