@@ -163,7 +163,10 @@ impl<'a> Sampler<'a> {
             && surface.vrange.length() > 0.0
             && ou.max(ov) <= MAX_ORDER
             && size <= MAX_COEFFICIENTS;
-        Sampler { surface, cells: worth.then(|| Cells::new(surface, nsu, nsv)) }
+        // Spans so short that their reciprocal overflows, or coefficients that do: evaluate
+        // directly (no NaN may reach the error measure).
+        let cells = worth.then(|| Cells::new(surface, nsu, nsv)).filter(Cells::finite);
+        Sampler { surface, cells }
     }
 
     /// The surface point at `uv` clamped to the active range.
@@ -316,6 +319,15 @@ fn horner_any<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> T {
 }
 
 impl Cells {
+    /// Whether every span reciprocal and coefficient is finite.
+    fn finite(&self) -> bool {
+        let spans = |s: &Spans| s.inv_len.iter().chain(&s.coef).all(|x| x.is_finite());
+        spans(&self.u)
+            && spans(&self.v)
+            && self.coef4.iter().all(|c| c.is_finite())
+            && self.coef3.iter().all(|c| c.is_finite())
+    }
+
     fn new(s: &Surface, nsu: usize, nsv: usize) -> Cells {
         let (u, v) = (Spans::new(&s.u, s.urange), Spans::new(&s.v, s.vrange));
         let (ou, ov) = (s.u.order, s.v.order);
@@ -469,6 +481,19 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn overflowing_spans_evaluate_directly() {
+        // A knot span of 5e-324: its reciprocal is infinite, so the power basis is not used.
+        let json = r#"{"nu":4,"nv":2,"uorder":3,"vorder":2,"uknot":[0,0,0,5e-324,1,1,1],"vknot":[0,0,1,1],
+            "P":[0,0,0, 1,0,1, 2,0,0, 3,0,1, 0,1,0, 1,1,1, 2,1,0, 3,1,1]}"#;
+        let p = Patch::from_json(json).unwrap();
+        let sampler = Sampler::new(p.surface(), 1e-3);
+        assert!(sampler.cells.is_none());
+        let q = sampler.point(DVec2::new(0.5, 0.5));
+        assert!(q.is_finite());
+        assert_eq!(q, crate::trim::surface_point(p.surface(), DVec2::new(0.5, 0.5)));
     }
 
     #[test]
