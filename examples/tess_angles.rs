@@ -1,6 +1,9 @@
 //! Angle and count figures for every bundled patch (or the ones named), with shape refinement
 //! off and on: `cargo run --example tess_angles [-- MIN_ANGLE [PATCH...]]`.
-use nurbs_patch::{tessellate, Mesh, Patch, TessellateOptions};
+#[path = "support/angles.rs"]
+mod support;
+use nurbs_patch::{tessellate, Patch, TessellateOptions};
+use support::angles;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,21 +35,4 @@ fn main() {
             on.max_deviation / on.tolerance
         );
     }
-}
-
-/// Smallest 3D angle (degrees) and the share of triangles with an angle below 20 degrees.
-fn angles(mesh: &Mesh) -> (f64, f64) {
-    let mut min = 180.0f64;
-    let mut below = 0usize;
-    for t in mesh.indices.chunks_exact(3) {
-        let p = [t[0], t[1], t[2]].map(|i| glam::DVec3::from(mesh.positions[i as usize]));
-        let mut m = 180.0f64;
-        for k in 0..3 {
-            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-            m = m.min(a.angle_between(b).to_degrees());
-        }
-        min = min.min(m);
-        below += usize::from(m < 20.0);
-    }
-    (min, below as f64 / (mesh.indices.len() / 3).max(1) as f64)
 }

@@ -2,7 +2,10 @@
 //! tessellates a patch N times at T_SCALE x the default tolerance (and the given
 //! `TessellateOptions::min_angle`, degrees) and prints the figures (the dense-sampled
 //! deviation is in `cargo bench --bench tessellate`).
+#[path = "support/angles.rs"]
+mod support;
 use nurbs_patch::{tessellate, Patch, TessellateOptions};
+use support::angles;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let text = std::fs::read_to_string(&args[1]).unwrap();
@@ -30,23 +33,6 @@ fn main() {
     );
     let (amin, share) = angles(&m);
     println!("    smallest angle {amin:.1} deg, {:.1}% of triangles below 20 deg", share * 100.0);
-}
-
-/// Smallest 3D angle (degrees) and the share of triangles with an angle below 20 degrees.
-fn angles(mesh: &nurbs_patch::Mesh) -> (f64, f64) {
-    let mut min = 180.0f64;
-    let mut below = 0usize;
-    for t in mesh.indices.chunks_exact(3) {
-        let p = [t[0], t[1], t[2]].map(|i| glam::DVec3::from(mesh.positions[i as usize]));
-        let mut m = 180.0f64;
-        for k in 0..3 {
-            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-            m = m.min(a.angle_between(b).to_degrees());
-        }
-        min = min.min(m);
-        below += usize::from(m < 20.0);
-    }
-    (min, below as f64 / (mesh.indices.len() / 3).max(1) as f64)
 }
 
 /// CPU seconds of this thread (Linux; 0 elsewhere).

@@ -176,17 +176,13 @@ impl<'a> Sampler<'a> {
         let Some(c) = &self.cells else {
             return crate::trim::surface_point(s, uv);
         };
-        let (u, v) = (uv.x.clamp(s.urange.min, s.urange.max), uv.y.clamp(s.vrange.min, s.vrange.max));
-        let (iu, iv) = (c.u.find(u), c.v.find(v));
-        let x = (u - c.u.start[iu]) * c.u.inv_len[iu];
-        let y = (v - c.v.start[iv]) * c.v.inv_len[iv];
-        let (ou, ov) = (s.u.order, s.v.order);
-        let base = (iv * c.nsu + iu) * ou * ov;
+        let uv = DVec2::new(uv.x.clamp(s.urange.min, s.urange.max), uv.y.clamp(s.vrange.min, s.vrange.max));
+        let l = c.locate(s, uv);
         if s.rational {
-            let h = horner_orders(&c.coef4[base..base + ou * ov], ou, ov, x, y);
+            let h = horner_orders(&c.coef4[l.coef.clone()], l.ou, l.ov, l.x, l.y);
             h.truncate() / h.w
         } else {
-            horner_orders(&c.coef3[base..base + ou * ov], ou, ov, x, y)
+            horner_orders(&c.coef3[l.coef], l.ou, l.ov, l.x, l.y)
         }
     }
 
@@ -196,21 +192,16 @@ impl<'a> Sampler<'a> {
     pub(crate) fn normal(&self, uv: DVec2) -> Option<DVec3> {
         let s = self.surface;
         let c = self.cells.as_ref()?;
-        let (iu, iv) = (c.u.find(uv.x), c.v.find(uv.y));
-        let (hu, hv) = (c.u.inv_len[iu], c.v.inv_len[iv]);
-        let x = (uv.x - c.u.start[iu]) * hu;
-        let y = (uv.y - c.v.start[iv]) * hv;
-        let (ou, ov) = (s.u.order, s.v.order);
-        let base = (iv * c.nsu + iu) * ou * ov;
+        let l = c.locate(s, uv);
         // Partials in the cell's local parameters (the span lengths cancel in the normal's
         // direction but not in the degeneracy test below, which uses local scales as
         // `Surface::normal_at` does).
         let (dx, dy) = if s.rational {
-            let (h, hx, hy) = horner_partials(&c.coef4[base..base + ou * ov], ou, ov, x, y);
+            let (h, hx, hy) = horner_partials(&c.coef4[l.coef], l.ou, l.ov, l.x, l.y);
             let p = h.truncate() / h.w;
             ((hx.truncate() - p * hx.w) / h.w, (hy.truncate() - p * hy.w) / h.w)
         } else {
-            let (_, dx, dy) = horner_partials(&c.coef3[base..base + ou * ov], ou, ov, x, y);
+            let (_, dx, dy) = horner_partials(&c.coef3[l.coef], l.ou, l.ov, l.x, l.y);
             (dx, dy)
         };
         let n = dx.cross(dy);
@@ -224,13 +215,8 @@ impl<'a> Sampler<'a> {
     pub(crate) fn derivatives2(&self, uv: DVec2) -> Option<crate::surface::SurfaceDerivatives> {
         let s = self.surface;
         let c = self.cells.as_ref().filter(|_| !s.rational)?;
-        let (iu, iv) = (c.u.find(uv.x), c.v.find(uv.y));
-        let (hu, hv) = (c.u.inv_len[iu], c.v.inv_len[iv]);
-        let x = (uv.x - c.u.start[iu]) * hu;
-        let y = (uv.y - c.v.start[iv]) * hv;
-        let (ou, ov) = (s.u.order, s.v.order);
-        let base = (iv * c.nsu + iu) * ou * ov;
-        let a = &c.coef3[base..base + ou * ov];
+        let Local { coef, ou, ov, x, y, hu, hv } = c.locate(s, uv);
+        let a = &c.coef3[coef];
         // Horner with derivatives along x per row, then along y over the rows.
         let step = |(v, d1, d2): (DVec3, DVec3, DVec3), t: f64, a: DVec3| (v * t + a, d1 * t + v, d2 * t + d1);
         let (mut f, mut fy, mut fyy) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
@@ -318,7 +304,37 @@ fn horner_any<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> T {
     acc
 }
 
+/// Where a point falls: its cell's coefficient range, the orders, the local parameters and the
+/// reciprocal span lengths.
+struct Local {
+    coef: std::ops::Range<usize>,
+    ou: usize,
+    ov: usize,
+    x: f64,
+    y: f64,
+    hu: f64,
+    hv: f64,
+}
+
 impl Cells {
+    /// The cell of `uv` (in the active range) and the local parameters there.
+    #[inline(always)]
+    fn locate(&self, s: &Surface, uv: DVec2) -> Local {
+        let (iu, iv) = (self.u.find(uv.x), self.v.find(uv.y));
+        let (hu, hv) = (self.u.inv_len[iu], self.v.inv_len[iv]);
+        let (ou, ov) = (s.u.order, s.v.order);
+        let base = (iv * self.nsu + iu) * ou * ov;
+        Local {
+            coef: base..base + ou * ov,
+            ou,
+            ov,
+            x: (uv.x - self.u.start[iu]) * hu,
+            y: (uv.y - self.v.start[iv]) * hv,
+            hu,
+            hv,
+        }
+    }
+
     /// Whether every span reciprocal and coefficient is finite.
     fn finite(&self) -> bool {
         let spans = |s: &Spans| s.inv_len.iter().chain(&s.coef).all(|x| x.is_finite());
