@@ -181,3 +181,92 @@ fn core_grid_kernels_reproduce_a_plane_for_every_order() {
         }
     }
 }
+
+/// Deterministic pseudo-random numbers in [0, 1) (a 64-bit LCG), for control nets.
+fn lcg(state: &mut u64) -> f64 {
+    *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    (*state >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Knots of order `k` for `n` control points: clamped, uneven interior spacing, and (with
+/// `double`) one interior knot repeated, so runs of equal span start and end unevenly.
+fn uneven_knots(n: usize, k: usize, double: bool) -> Vec<f64> {
+    let inner = n - k;
+    let mut t = vec![0.0; k];
+    let mut i = 1;
+    while t.len() < n {
+        let x = (i as f64 / (inner + 1) as f64).powf(1.3);
+        t.push(x);
+        if double && i == 1 && t.len() < n {
+            t.push(x);
+        }
+        i += 1;
+    }
+    t.extend(std::iter::repeat(1.0).take(k));
+    t
+}
+
+#[cfg(target_feature = "simd128")]
+#[wasm_bindgen_test]
+fn core_simd128_grid_kernels_are_bit_identical_to_the_portable_ones() {
+    // The simd128 kernels (two points per vector for normals) must give exactly the portable
+    // kernels' bits: runs of odd and even length, runs of one point, single-point grids, repeated
+    // and end parameters, every order 2..=10 (fixed, runtime-order and portable-fallback paths),
+    // rational and not, and a pole (degenerate normals, the pointwise fall-back). Each result is
+    // also checked against pointwise evaluation, which shares no code with the grid kernels.
+    let mut seed = 7u64;
+    for (uo, vo) in [(2, 3), (3, 2), (4, 4), (5, 3), (6, 2), (7, 4), (8, 3), (9, 2), (10, 3)] {
+        for (rational, double, pole) in [(false, false, false), (true, true, false), (false, true, true), (true, false, true)] {
+            let (nu, nv) = (uo + 4, vo + 3);
+            let (tu, tv) = (uneven_knots(nu, uo, double), uneven_knots(nv, vo, !double));
+            let mut ctrl = Vec::new();
+            for j in 0..nv {
+                for i in 0..nu {
+                    // A pole: the whole first row collapses to one point.
+                    let (x, y) = if pole && j == 0 { (0.5, 0.0) } else { (i as f64 + 0.3 * lcg(&mut seed), j as f64 + 0.3 * lcg(&mut seed)) };
+                    let z = if pole && j == 0 { 0.25 } else { 2.0 * lcg(&mut seed) - 1.0 };
+                    let w = if rational { 0.5 + lcg(&mut seed) } else { 1.0 };
+                    ctrl.extend(if rational { vec![x * w, y * w, z * w, w] } else { vec![x, y, z] });
+                }
+            }
+            let key = if rational { "Pw" } else { "P" };
+            let json = format!(
+                r#"{{"nu": {nu}, "nv": {nv}, "uorder": {uo}, "vorder": {vo}, "uknot": {tu:?}, "vknot": {tv:?}, "{key}": {ctrl:?}}}"#
+            );
+            let patch = Patch::from_json(&json).unwrap();
+            let s = patch.surface();
+            // One value per span (runs of one point), a dense uneven set with repeats and the
+            // ends, and grids of one and two values.
+            let spans: Vec<f64> = tu.windows(2).filter(|w| w[1] > w[0]).map(|w| 0.5 * (w[0] + w[1])).collect();
+            let mut dense: Vec<f64> = (0..=37).map(|i| (f64::from(i) / 37.0).powf(1.1)).collect();
+            dense.extend([tu[uo + 1], tu[uo + 1], 0.0, 1.0]);
+            dense.sort_by(f64::total_cmp);
+            let vs: Vec<f64> = (0..=6).map(|j| f64::from(j) / 6.0).collect();
+            for us in [spans, dense, vec![0.3], vec![0.0, 1.0], vec![1.0, 0.7, 0.7]] {
+                let grid = nurbs_patch::SurfaceGrid::new(s, &us, &vs).unwrap();
+                let n = 3 * us.len() * vs.len();
+                for normals in [false, true] {
+                    let (mut p1, mut n1, mut p2, mut n2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                    grid.rows_flat(0..vs.len(), &mut p1, normals.then_some(&mut n1[..])).unwrap();
+                    grid.rows_flat_portable(0..vs.len(), &mut p2, normals.then_some(&mut n2[..])).unwrap();
+                    let case = format!("orders {uo}x{vo} rational {rational} pole {pole} us {us:?} normals {normals}");
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&p1), bits(&p2), "points differ: {case}");
+                    assert_eq!(bits(&n1), bits(&n2), "normals differ: {case}");
+                    for (j, &v) in vs.iter().enumerate() {
+                        for (i, &u) in us.iter().enumerate() {
+                            let e = s.evaluate(u, v).unwrap();
+                            let at = 3 * (j * us.len() + i);
+                            let p = glam::DVec3::new(p1[at], p1[at + 1], p1[at + 2]);
+                            assert!((p - e.point).length() < 1e-12 * (1.0 + e.point.length()), "{case}: point at ({u}, {v})");
+                            if normals {
+                                let q = glam::DVec3::new(n1[at], n1[at + 1], n1[at + 2]);
+                                assert!((q - e.normal).length() < 1e-9, "{case}: normal {q} vs {} at ({u}, {v})", e.normal);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -25,7 +25,7 @@ use crate::model::{KnotVector, Surface};
 use crate::surface::DEGENERATE_REL;
 
 mod kernels;
-use kernels::Sink3;
+use kernels::{Degenerate, Sink3};
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 mod simd;
 // The kernels of fixed order: portable (autovectorised), or simd128 intrinsics in WebAssembly.
@@ -81,12 +81,14 @@ pub(crate) struct Table {
     pub(crate) runs: Vec<Run>,
     /// First control index (`span - p`) per parameter.
     pub(crate) ctrl: Vec<usize>,
-    /// `val` and `der` per point (`val_pt[i * order + k]`), for the simd128 kernels.
+    /// `val` per point (`val_pt[i * order + k]`), for the simd128 positions kernels.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     pub(crate) val_pt: Vec<f64>,
-    /// Derivatives per point, as `val_pt`.
+    /// For the simd128 normals kernel: run by run, each pair of consecutive parameters
+    /// `(i, i + 1)` from the run's start (an odd last one left out) as `4 * order` values,
+    /// `N_k(i), N_k(i + 1), N'_k(i), N'_k(i + 1)` for `k = 0, 1, ...`.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-    pub(crate) der_pt: Vec<f64>,
+    pub(crate) pairs: Vec<f64>,
 }
 
 impl Table {
@@ -104,7 +106,7 @@ impl Table {
             #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
             val_pt: Vec::with_capacity(o * n),
             #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-            der_pt: Vec::with_capacity(o * n),
+            pairs: Vec::with_capacity(2 * o * n),
         };
         let mut d = vec![0.0; 2 * o];
         let k = kv.knots();
@@ -116,10 +118,7 @@ impl Table {
                 t.der[c * n + i] = d[o + c];
             }
             #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-            {
-                t.val_pt.extend_from_slice(&d[..o]);
-                t.der_pt.extend_from_slice(&d[o..2 * o]);
-            }
+            t.val_pt.extend_from_slice(&d[..o]);
             let h = k[s + 1] - k[s];
             t.h2.push(h * h);
             let ctrl = s + 1 - o;
@@ -131,6 +130,15 @@ impl Table {
                     end: i + 1,
                     ctrl,
                 }),
+            }
+        }
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        for r in &t.runs {
+            for i in (r.begin..r.end - 1).step_by(2) {
+                for c in 0..o {
+                    let (v, d) = (&t.val[c * n + i..][..2], &t.der[c * n + i..][..2]);
+                    t.pairs.extend_from_slice(&[v[0], v[1], d[0], d[1]]);
+                }
             }
         }
         t
@@ -245,7 +253,7 @@ impl<'a> SurfaceGrid<'a> {
     /// [`EvalError::BufferSize`] unless `points.len() == self.len()`.
     pub fn points(&self, points: &mut [DVec3]) -> Result<(), EvalError> {
         check_len("points", self.len(), points.len())?;
-        self.run_points(0..self.vs.len(), points);
+        self.run_points::<false, _>(0..self.vs.len(), points);
         Ok(())
     }
 
@@ -255,7 +263,7 @@ impl<'a> SurfaceGrid<'a> {
     /// [`EvalError::BufferSize`] unless `points.len() == 3 * self.len()`.
     pub fn points_flat(&self, points: &mut [f64]) -> Result<(), EvalError> {
         check_len("points", 3 * self.len(), points.len())?;
-        self.run_points(0..self.vs.len(), points);
+        self.run_points::<false, _>(0..self.vs.len(), points);
         Ok(())
     }
 
@@ -287,6 +295,31 @@ impl<'a> SurfaceGrid<'a> {
         points: &mut [f64],
         normals: Option<&mut [f64]>,
     ) -> Result<(), EvalError> {
+        self.rows_flat_with::<false>(rows, points, normals)
+    }
+
+    /// [`rows_flat`](Self::rows_flat) through the portable kernels rather than the simd128 ones
+    /// (the results must be bit-identical; `tests/wasm.rs` checks it). Not part of the API.
+    ///
+    /// # Errors
+    /// As [`rows_flat`](Self::rows_flat).
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    #[doc(hidden)]
+    pub fn rows_flat_portable(
+        &self,
+        rows: Range<usize>,
+        points: &mut [f64],
+        normals: Option<&mut [f64]>,
+    ) -> Result<(), EvalError> {
+        self.rows_flat_with::<true>(rows, points, normals)
+    }
+
+    fn rows_flat_with<const P: bool>(
+        &self,
+        rows: Range<usize>,
+        points: &mut [f64],
+        normals: Option<&mut [f64]>,
+    ) -> Result<(), EvalError> {
         let nv = self.vs.len();
         let rows = rows.start.min(nv)..rows.end.min(nv);
         let n = 3 * self.us.len() * rows.len();
@@ -294,9 +327,9 @@ impl<'a> SurfaceGrid<'a> {
         match normals {
             Some(nr) => {
                 check_len("normals", n, nr.len())?;
-                self.run_normals(rows, points, nr);
+                self.run_normals::<P, _>(rows, points, nr);
             }
-            None => self.run_points(rows, points),
+            None => self.run_points::<P, _>(rows, points),
         }
         Ok(())
     }
@@ -312,7 +345,7 @@ impl<'a> SurfaceGrid<'a> {
     ) -> Result<(), EvalError> {
         check_len("points", self.len(), points.len())?;
         check_len("normals", self.len(), normals.len())?;
-        self.run_normals(0..self.vs.len(), points, normals);
+        self.run_normals::<false, _>(0..self.vs.len(), points, normals);
         Ok(())
     }
 
@@ -327,7 +360,7 @@ impl<'a> SurfaceGrid<'a> {
     ) -> Result<(), EvalError> {
         check_len("points", 3 * self.len(), points.len())?;
         check_len("normals", 3 * self.len(), normals.len())?;
-        self.run_normals(0..self.vs.len(), points, normals);
+        self.run_normals::<false, _>(0..self.vs.len(), points, normals);
         Ok(())
     }
 
@@ -368,7 +401,8 @@ impl<'a> SurfaceGrid<'a> {
         }
     }
 
-    fn run_points<S: Sink3 + ?Sized>(&self, rows: Range<usize>, out: &mut S) {
+    /// `P`: through the portable kernels even where simd128 ones exist (for the tests).
+    fn run_points<const P: bool, S: Sink3 + ?Sized>(&self, rows: Range<usize>, out: &mut S) {
         let nuc = self.surface.nu();
         let rational = self.surface.is_rational();
         let mut row = vec![[0.0f64; 4]; nuc];
@@ -376,15 +410,25 @@ impl<'a> SurfaceGrid<'a> {
         for j in rows.clone() {
             self.contract_v(j, &mut row, None);
             let o = out.sub((j - rows.start) * n, n);
-            if rational {
-                dispatch!(self.u.order, O => fixed::positions::<O, true, S>(&row, &self.u, o), fixed::positions_dyn::<true, S>(&row, &self.u, o));
+            macro_rules! go {
+                ($m:ident) => {
+                    if rational {
+                        dispatch!(self.u.order, O => $m::positions::<O, true, S>(&row, &self.u, o), $m::positions_dyn::<true, S>(&row, &self.u, o));
+                    } else {
+                        dispatch!(self.u.order, O => $m::positions::<O, false, S>(&row, &self.u, o), $m::positions_dyn::<false, S>(&row, &self.u, o));
+                    }
+                };
+            }
+            if P {
+                go!(kernels);
             } else {
-                dispatch!(self.u.order, O => fixed::positions::<O, false, S>(&row, &self.u, o), fixed::positions_dyn::<false, S>(&row, &self.u, o));
+                go!(fixed);
             }
         }
     }
 
-    fn run_normals<S: Sink3 + ?Sized>(&self, rows: Range<usize>, points: &mut S, normals: &mut S) {
+    /// `P` as for [`run_points`](Self::run_points).
+    fn run_normals<const P: bool, S: Sink3 + ?Sized>(&self, rows: Range<usize>, points: &mut S, normals: &mut S) {
         let s = self.surface;
         let nuc = s.nu();
         let mut row = vec![[0.0f64; 4]; nuc];
@@ -402,14 +446,23 @@ impl<'a> SurfaceGrid<'a> {
             self.contract_v(j, &mut row, Some(&mut drow));
             let at = (j - rows.start) * n;
             let (po, no) = (points.sub(at, n), normals.sub(at, n));
-            if s.is_rational() {
-                dispatch!(self.u.order, O => fixed::normals::<O, true, S>(&row, &drow, &self.u, po, no, &mut deg), fixed::normals_dyn::<true, S>(&row, &drow, &self.u, po, no, &mut deg));
-            } else {
-                dispatch!(self.u.order, O => fixed::normals::<O, false, S>(&row, &drow, &self.u, po, no, &mut deg), fixed::normals_dyn::<false, S>(&row, &drow, &self.u, po, no, &mut deg));
-            }
             let hv2 = self.v.h2[j];
+            let lim = Degenerate { hv2, k };
+            macro_rules! go {
+                ($m:ident) => {
+                    if s.is_rational() {
+                        dispatch!(self.u.order, O => $m::normals::<O, true, S>(&row, &drow, &self.u, po, no, &mut deg, lim), $m::normals_dyn::<true, S>(&row, &drow, &self.u, po, no, &mut deg, lim))
+                    } else {
+                        dispatch!(self.u.order, O => $m::normals::<O, false, S>(&row, &drow, &self.u, po, no, &mut deg, lim), $m::normals_dyn::<false, S>(&row, &drow, &self.u, po, no, &mut deg, lim))
+                    }
+                };
+            }
+            let regular = if P { go!(kernels) } else { go!(fixed) };
+            if regular {
+                continue;
+            }
             for (i, &d) in deg.iter().enumerate() {
-                if !(d * hv2 > k && d.is_finite()) {
+                if !lim.regular(d) {
                     let nrm = s.evaluate_unchecked(self.us[i], v).normal;
                     no.set(i, nrm.x, nrm.y, nrm.z);
                 }
