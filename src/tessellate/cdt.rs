@@ -8,9 +8,14 @@
 //!
 //! Construction ([`CdtInput`]): every constraint vertex and edge is gathered first (loop segments
 //! clipped to the range, crease lines, the flattened range sides with every point where a loop
-//! or crease meets a side merged into them), then loaded in one go with spade's
-//! `try_bulk_load_cdt` together with the interior seed points. Loops may cross each other; the
-//! constraints the bulk load reports as conflicting are then added with
+//! or crease meets a side merged into them). The range sides and the interior seed points are
+//! loaded with spade's `try_bulk_load_cdt`; the loop and crease vertices are then inserted one by
+//! one, in order (each located from the previous one), and their edges added as constraints.
+//! Why not everything in the bulk load: it inserts points by distance from the centre, so the
+//! points of a loop near the range boundary reach the growing hull before the corners do, and the
+//! hull's convexity steps make slivers of nearly collinear loop points whose incircle tests (four
+//! almost collinear points) all take spade's slow exact path (~9% of a trimmed tessellation).
+//! Loops may cross each other; constraints that would cross an earlier one are then added with
 //! `add_constraint_and_split`, which splits at crossings instead of panicking.
 //!
 //! Classification: every face is classified at its centroid with [`TrimRegion::contains`] (the
@@ -68,9 +73,16 @@ pub(crate) struct TrimCdt {
 }
 
 impl TrimCdt {
-    /// Inserts a vertex at `uv` (an existing vertex at the same position is reused).
-    pub fn insert(&mut self, uv: DVec2) -> Option<FixedVertexHandle> {
-        self.cdt.insert(self.scaling.vertex(uv)).ok()
+    /// Inserts a vertex at `uv` (an existing vertex at the same position is reused); the
+    /// point location walks from `near`, a vertex close to `uv` (spade's default starts from the
+    /// last vertex inserted, which refinement's worst-first order puts anywhere).
+    pub fn insert(&mut self, uv: DVec2, near: u32) -> Option<FixedVertexHandle> {
+        let v = self.scaling.vertex(uv);
+        if (near as usize) < self.cdt.num_vertices() {
+            self.cdt.insert_with_hint(v, FixedVertexHandle::from_index(near as usize)).ok()
+        } else {
+            self.cdt.insert(v).ok()
+        }
     }
 
     /// Labels every face (by spade's face index): `Some(true)` kept, `Some(false)` removed,
@@ -99,12 +111,15 @@ pub(crate) struct CdtInput {
     edges: Vec<[usize; 2]>,
     /// Points where loops and creases meet the range sides: merged into the side chains.
     side_points: Vec<DVec2>,
+    /// Index of the first range-boundary vertex in `verts` (everything before is loops and
+    /// creases).
+    chain_start: usize,
 }
 
 impl CdtInput {
     /// An empty input for the active range `[lo, hi]`.
     pub fn new(lo: DVec2, hi: DVec2) -> Self {
-        CdtInput { lo, hi, verts: Vec::new(), edges: Vec::new(), side_points: Vec::new() }
+        CdtInput { lo, hi, verts: Vec::new(), edges: Vec::new(), side_points: Vec::new(), chain_start: usize::MAX }
     }
 
     /// Whether range side `k` (0 bottom, 1 right, 2 top, 3 left) bounds no kept area: no loop
@@ -215,6 +230,7 @@ impl CdtInput {
             chain.extend(pts.iter().take(pts.len().saturating_sub(1)));
         }
         let first = self.verts.len();
+        self.chain_start = first;
         self.verts.extend_from_slice(&chain);
         let n = chain.len();
         for i in 0..n {
@@ -227,19 +243,44 @@ impl CdtInput {
         self.edges.iter().map(|&[a, b]| (self.verts[a], self.verts[b]))
     }
 
-    /// Bulk-loads the constraints and the `seeds` (interior points) into a CDT.
+    /// Triangulates the constraints and the `seeds` (interior points): see the module docs.
     ///
     /// # Errors
     /// When spade rejects a vertex (a non-finite coordinate: not reachable for a valid patch).
     pub fn triangulate(self, scaling: Scaling, seeds: &[DVec2]) -> Result<TrimCdt, String> {
+        // The range chain (appended last by `add_range_boundary`) and the seeds are bulk-loaded;
+        // loop and crease vertices are inserted afterwards, in order, each next to the last.
+        let split = self.chain_start.min(self.verts.len());
         let verts: Vec<TrimVertex> =
-            self.verts.iter().chain(seeds).map(|&uv| scaling.vertex(uv)).collect();
+            self.verts[split..].iter().chain(seeds).map(|&uv| scaling.vertex(uv)).collect();
+        let (early, late): (Vec<[usize; 2]>, Vec<[usize; 2]>) =
+            self.edges.iter().partition(|e| e[0] >= split && e[1] >= split);
+        let early = early.into_iter().map(|[a, b]| [a - split, b - split]).collect();
         let mut conflicts = Vec::new();
-        let mut cdt = Cdt::try_bulk_load_cdt(verts, self.edges, |e| conflicts.push(e))
+        let mut cdt = Cdt::try_bulk_load_cdt(verts, early, |e| conflicts.push(e))
             .map_err(|e| format!("triangulation rejected a vertex: {e:?}"))?;
+        let mut handles = Vec::with_capacity(split);
+        let mut hint = None;
+        for &uv in &self.verts[..split] {
+            let v = scaling.vertex(uv);
+            let h = match hint {
+                Some(h) => cdt.insert_with_hint(v, h),
+                None => cdt.insert(v),
+            }
+            .map_err(|e| format!("triangulation rejected a vertex: {e:?}"))?;
+            handles.push(h);
+            hint = Some(h);
+        }
+        let mut pending: Vec<[FixedVertexHandle; 2]> =
+            conflicts.into_iter().map(|[a, b]| [a, b].map(FixedVertexHandle::from_index)).collect();
+        for [a, b] in late {
+            let (a, b) = (handles[a], handles[b]);
+            if a != b && cdt.try_add_constraint(a, b).is_empty() {
+                pending.push([a, b]);
+            }
+        }
         // Constraints crossing earlier ones (loops that cross each other): split at crossings.
-        for [a, b] in conflicts {
-            let (a, b) = (FixedVertexHandle::from_index(a), FixedVertexHandle::from_index(b));
+        for [a, b] in pending {
             if a != b {
                 cdt.add_constraint_and_split(a, b, |p| TrimVertex { pos: p, uv: scaling.to_uv(p) });
             }

@@ -178,6 +178,7 @@ pub(crate) fn run_inner(
     r.min_angle = min_angle;
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
+    r.region.rebuild_bands();
     let (t, kept, max_dev, region, stats, sampler) = (r.t, r.kept, r.max_dev, r.region, r.stats, r.sampler);
     let p3 = r.p3;
     // Extract the mesh.
@@ -308,6 +309,8 @@ struct Refiner<'a> {
     stats: RefineStats,
     kept: Vec<[u32; 3]>,
     max_dev: f64,
+    /// Scratch: the faces around a new vertex.
+    fan: Vec<spade::handles::FixedFaceHandle<InnerTag>>,
 }
 
 impl<'a> Refiner<'a> {
@@ -356,6 +359,7 @@ impl<'a> Refiner<'a> {
             stats: RefineStats::default(),
             kept: Vec::new(),
             max_dev: 0.0,
+            fan: Vec::with_capacity(16),
         };
         r.fill_points();
         r
@@ -449,13 +453,13 @@ impl<'a> Refiner<'a> {
             seen_round.clear();
             for &(tri, ins) in &accepted {
                 let added = match ins {
-                    Insert::At(uv) => self.insert_and_measure(uv, &mut seen_round, &mut next_bad),
+                    Insert::At(uv) => self.insert_and_measure(uv, tri[0], &mut seen_round, &mut next_bad),
                     Insert::Split(a, b) => {
                         self.split_edge(a, b, &mut seen_round, &mut next_bad) || {
                             // Not splittable: the centroid instead.
                             let c = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
                             face_exists(&self.t, tri)
-                                && self.insert_and_measure((c[0] + c[1] + c[2]) / 3.0, &mut seen_round, &mut next_bad)
+                                && self.insert_and_measure((c[0] + c[1] + c[2]) / 3.0, tri[0], &mut seen_round, &mut next_bad)
                         }
                     }
                     Insert::Shape => self.improve_shape(tri, &mut seen_round, &mut next_bad),
@@ -470,17 +474,19 @@ impl<'a> Refiner<'a> {
         Ok(kept_count)
     }
 
-    /// Inserts a point at `uv` (inside a kept face or on an edge between kept faces), labels
+    /// Inserts a point at `uv` (inside a kept face or on an edge between kept faces; `near` is a
+    /// vertex close to it, where the point location starts), labels
     /// and measures the new faces (each once per `seen`), and appends the bad ones to `bad`.
     /// Returns whether a vertex was added.
     fn insert_and_measure(
         &mut self,
         uv: DVec2,
+        near: u32,
         seen: &mut HashMap<[u32; 3], (), BuildFast>,
         bad: &mut Vec<(f64, [u32; 3], Insert)>,
     ) -> bool {
         let before = self.t.cdt.num_vertices();
-        let Some(h) = self.t.insert(uv) else { return false };
+        let Some(h) = self.t.insert(uv, near) else { return false };
         if h.index() < before {
             return false; // an existing vertex: nothing changed
         }
@@ -493,11 +499,14 @@ impl<'a> Refiner<'a> {
             self.label_fan_and_measure(h, seen, bad);
             return true;
         }
-        let faces: Vec<_> = v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
-        for f in faces {
+        let mut faces = std::mem::take(&mut self.fan);
+        faces.clear();
+        faces.extend(v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()));
+        for &f in &faces {
             self.kept_face[f.index()] = true;
             self.measure_new(f, seen, bad);
         }
+        self.fan = faces;
         true
     }
 

@@ -143,22 +143,41 @@ pub(super) fn seeds(
         let y = ((q.y / ext.y * gy as f64).max(0.0) as usize).min(gy - 1);
         (x, y)
     };
-    let mut buckets: Vec<Vec<(DVec2, DVec2)>> = vec![Vec::new(); gx * gy];
-    for (a, b) in constraints {
-        let (pa, pb) = ((a - s.scaling.origin) * sc, (b - s.scaling.origin) * sc);
-        let (ca, cb) = (cell_of(a), cell_of(b));
+    // Buckets in one array (counted, then filled): `segs[start[c]..start[c + 1]]` for bucket c.
+    // (end points in the scaled plane, their buckets)
+    type Bucketed = (DVec2, DVec2, (usize, usize), (usize, usize));
+    let scaled: Vec<Bucketed> = constraints
+        .map(|(a, b)| ((a - s.scaling.origin) * sc, (b - s.scaling.origin) * sc, cell_of(a), cell_of(b)))
+        .collect();
+    let each_bucket = |ca: (usize, usize), cb: (usize, usize), f: &mut dyn FnMut(usize)| {
         for y in ca.1.min(cb.1)..=ca.1.max(cb.1) {
             for x in ca.0.min(cb.0)..=ca.0.max(cb.0) {
-                buckets[y * gx + x].push((pa, pb));
+                f(y * gx + x);
             }
         }
+    };
+    let mut start = vec![0usize; gx * gy + 1];
+    for &(_, _, ca, cb) in &scaled {
+        each_bucket(ca, cb, &mut |c| start[c + 1] += 1);
     }
+    for c in 0..gx * gy {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut segs = vec![(DVec2::ZERO, DVec2::ZERO); start[gx * gy]];
+    for &(pa, pb, ca, cb) in &scaled {
+        each_bucket(ca, cb, &mut |c| {
+            segs[fill[c]] = (pa, pb);
+            fill[c] += 1;
+        });
+    }
+    let bucket = |c: usize| &segs[start[c]..start[c + 1]];
     let near = |p: DVec2, r: f64| {
         let (cx, cy) = cell_of(p);
         let q = (p - s.scaling.origin) * sc;
         for y in cy.saturating_sub(1)..=(cy + 1).min(gy - 1) {
             for x in cx.saturating_sub(1)..=(cx + 1).min(gx - 1) {
-                for &(a, b) in &buckets[y * gx + x] {
+                for &(a, b) in bucket(y * gx + x) {
                     if crate::trim::dist_to_segment2(q, a, b) < r {
                         return true;
                     }
@@ -180,7 +199,8 @@ pub(super) fn seeds(
                 // one circle (cocircular points send the exact predicates down their slow path).
                 let (shift, count) = if b % 2 == 1 && cu > 1 { (1.0, cu - 1) } else { (0.5, cu) };
                 for a in 0..count {
-                    let p = DVec2::new(ub[i] + (a as f64 + shift) * hu, vb[j] + (b as f64 + 0.5) * hv);
+                    let (jx, jy) = jitter(out.len());
+                    let p = DVec2::new(ub[i] + (a as f64 + shift + jx) * hu, vb[j] + (b as f64 + 0.5 + jy) * hv);
                     if !near(p, r) && s.region.contains(p) {
                         out.push(p);
                     }
@@ -201,6 +221,23 @@ pub(super) fn seeds(
     }
     Ok(out)
 }
+
+/// A deterministic offset of seed `k`, in fractions of the grid spacing (at most `JITTER`).
+///
+/// Seeds of neighbouring rows and cells still line up in rectangles and isosceles trapezoids,
+/// whose corners are exactly cocircular: spade's incircle test then cannot decide from its fast
+/// floating-point filter and takes the slow exact path (~13k instructions a call, ~10 calls per
+/// benchmark tessellation). An offset of 1e-4 of the spacing changes nothing else.
+fn jitter(k: usize) -> (f64, f64) {
+    // Weyl sequences with the plastic number's reciprocals: well spread, no period.
+    let k = k as f64 + 1.0;
+    let fx = (k * 0.754_877_666_246_692_8).fract() - 0.5;
+    let fy = (k * 0.569_840_290_998_053_3).fract() - 0.5;
+    (2.0 * JITTER * fx, 2.0 * JITTER * fy)
+}
+
+/// Largest seed offset, in fractions of the grid spacing (see [`jitter`]).
+const JITTER: f64 = 1e-4;
 
 /// The area centroid of a closed polyline, if it is a removed point of the range.
 fn hole_centre(s: &Seeding<'_>, points: &[DVec2]) -> Option<DVec2> {

@@ -90,6 +90,7 @@ fn needs_split(
     let hi = DVec2::new(ur.max, vr.max);
     let box_dist = |p: DVec2| (lo - p).max(p - hi).max(DVec2::ZERO).length();
     let far = box_dist(a.uv).min(box_dist(b.uv));
+    let same_uv2 = (1e-9 * c.tol_uv).powi(2);
     for s in [0.5, 0.25, 0.75] {
         let t = a.t + (b.t - a.t) * s;
         let uv = eval(t);
@@ -106,9 +107,9 @@ fn needs_split(
         }
         let chord_uv = a.uv.lerp(b.uv, s);
         let chord_p = a.p3.lerp(b.p3, s);
-        // On a straight piece (a range side) the chord's uv is the curve's: `p` already is its
-        // surface point.
-        let on_chord = if chord_uv == uv { p } else { sampler.point(chord_uv) };
+        // On a straight piece (a range side, a degree-1 trim curve) the chord's uv is the
+        // curve's, up to rounding: `p` already is its surface point (to ~1e-9 of the tolerance).
+        let on_chord = if uv.distance_squared(chord_uv) <= same_uv2 { p } else { sampler.point(chord_uv) };
         if on_chord.distance(chord_p) > c.tol3d {
             return true;
         }

@@ -120,12 +120,17 @@ impl FlatLoop {
     /// matter; a point exactly on the polyline counts as inside).
     #[must_use]
     pub fn contains(&self, p: DVec2) -> bool {
+        self.side(p) != Side::Outside
+    }
+
+    /// [`side_of`] this loop's polyline, through its bands.
+    pub(crate) fn side(&self, p: DVec2) -> Side {
         if p.x < self.min.x || p.x > self.max.x || p.y < self.min.y || p.y > self.max.y {
-            return false;
+            return Side::Outside;
         }
         match self.bands.at(p.y) {
-            Some(segs) => side_of_segments(&self.points, segs.iter().map(|&i| i as usize), p) != Side::Outside,
-            None => side_of(&self.points, p) != Side::Outside,
+            Some(segs) => side_of_segments(&self.points, segs.iter().map(|&i| i as usize), p),
+            None => side_of(&self.points, p),
         }
     }
 
@@ -144,7 +149,7 @@ impl FlatLoop {
         let mut any_inside = false;
         let mut any_on = false;
         for &p in &other.points {
-            match side_of(&self.points, p) {
+            match self.side(p) {
                 Side::Outside => return false,
                 Side::Inside => any_inside = true,
                 Side::On => any_on = true,
@@ -156,7 +161,7 @@ impl FlatLoop {
             let n = other.points.len();
             for i in 0..n {
                 let m = 0.5 * (other.points[i] + other.points[(i + 1) % n]);
-                if side_of(&self.points, m) == Side::Outside {
+                if self.side(m) == Side::Outside {
                     return false;
                 }
             }
@@ -215,7 +220,7 @@ impl TrimRegion {
     /// boundary. Returns `false` (and changes nothing) when `a b` is not a segment of that loop.
     ///
     /// The caller guarantees that the new segments `a uv`, `uv b` cross no other loop, so depths
-    /// and meeting pairs stay right.
+    /// and meeting pairs stay right, and calls [`Self::rebuild_bands`] after its insertions.
     pub(crate) fn insert_loop_point(
         &mut self,
         lp: usize,
@@ -235,7 +240,18 @@ impl TrimRegion {
         l.positions.insert(k + 1, p3);
         l.min = l.min.min(uv);
         l.max = l.max.max(uv);
-        l.bands = Bands::new(&l.points, l.min, l.max);
+        // The segment indices after `k` moved: until `rebuild_bands`, the loop's point tests
+        // scan every segment (right, only slower), so a run of splits builds the bands once.
+        l.bands = Bands::default();
         true
+    }
+
+    /// Rebuilds the band index of every loop changed by [`Self::insert_loop_point`].
+    pub(crate) fn rebuild_bands(&mut self) {
+        for l in &mut self.loops {
+            if l.bands == Bands::default() {
+                l.bands = Bands::new(&l.points, l.min, l.max);
+            }
+        }
     }
 }

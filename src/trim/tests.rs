@@ -189,3 +189,46 @@ fn banded_point_test_matches_the_plain_one() {
         assert_eq!(lp.contains(p), plain, "at {p:?}");
     }
 }
+
+#[test]
+fn inserted_loop_points_keep_the_point_test_exact_and_rebuild_the_bands() {
+    // A 40-gon hole (degree-1 loop: enough points for bands). Points pushed out of its edges are
+    // inserted as refinement's boundary splits do; before `rebuild_bands` the test scans every
+    // segment, after it the bands are those of a loop built with the new points.
+    let n = 40;
+    let poly: Vec<(f64, f64)> = (0..n)
+        .map(|k| {
+            let a = k as f64 / n as f64 * std::f64::consts::TAU;
+            (0.5 + 0.3 * a.cos(), 0.5 + 0.3 * a.sin())
+        })
+        .collect();
+    let patch = square_patch(&[(&poly, 1)]);
+    let mut r = TrimRegion::new(&patch, 1e-3);
+    let before = r.loops()[0].points.len();
+    assert!(before >= 16, "the loop has bands");
+    let probes: Vec<DVec2> = (0..60).flat_map(|i| (0..60).map(move |j| p(i as f64 / 59.0, j as f64 / 59.0))).collect();
+    for k in [3usize, 17, 31] {
+        let pts = &r.loops()[0].points;
+        let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+        let m = 0.5 * (a + b);
+        let out = m + (m - p(0.5, 0.5)).normalize() * 0.01;
+        let param = CurveParam { curve: 0, t: k as f64 + 0.5 };
+        assert!(r.insert_loop_point(0, a, b, out, param, glam::DVec3::new(out.x, out.y, 0.0)));
+        let l = &r.loops()[0];
+        for &q in &probes {
+            let plain = region::side_of(&l.points, q) != region::Side::Outside;
+            assert_eq!(l.contains(q), plain, "after inserting near segment {k}, at {q:?}");
+        }
+        assert!(!r.contains(out) && !r.contains(p(0.5, 0.5)), "on the loop and inside the hole: removed");
+    }
+    // Not a segment of the loop: nothing changes.
+    assert!(!r.insert_loop_point(0, p(0.0, 0.0), p(1.0, 1.0), p(0.5, 0.5), CurveParam { curve: 0, t: 0.0 }, glam::DVec3::ZERO));
+    r.rebuild_bands();
+    let l = &r.loops()[0];
+    assert_eq!(l.points.len(), before + 3);
+    assert_eq!(l.bands, region::Bands::new(&l.points, l.min, l.max));
+    assert_ne!(l.bands, region::Bands::default());
+    for &q in &probes {
+        assert_eq!(l.contains(q), region::side_of(&l.points, q) != region::Side::Outside, "at {q:?}");
+    }
+}

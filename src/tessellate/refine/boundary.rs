@@ -240,7 +240,7 @@ impl Refiner<'_> {
             map.insert(uv_key(sp.uv, end), half(sp.uv, t, le.t1));
         }
         let before = self.t.cdt.num_vertices();
-        let Some(h) = self.t.insert(sp.uv) else { return false };
+        let Some(h) = self.t.insert(sp.uv, a) else { return false };
         if h.index() < before {
             return false;
         }

@@ -234,7 +234,7 @@ impl Refiner<'_> {
         };
         let added = match target {
             Some([a, b]) => self.split_edge(a, b, seen, bad),
-            None => self.insert_and_measure(self.t.scaling.to_uv(to_p(c)), seen, bad),
+            None => self.insert_and_measure(self.t.scaling.to_uv(to_p(c)), tri[0], seen, bad),
         };
         if added {
             self.shape_budget -= 1;
