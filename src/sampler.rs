@@ -109,12 +109,28 @@ impl Spans {
         let ns = &spans.nonempty_start;
         let last_before = |t: f64, strict: bool| ns.iter().rposition(|&a| if strict { a < t } else { a <= t }).unwrap_or(0);
         spans.last = spans.nonempty.get(last_before(r.max, true)).copied().unwrap_or(0);
-        let buckets = (4 * ns.len()).clamp(1, 4096);
+        let buckets = (8 * ns.len()).clamp(1, 4096);
         let width = (r.max - r.min) / buckets as f64;
         spans.inv_width = if width > 0.0 { 1.0 / width } else { 0.0 };
-        spans.lut = (0..buckets).map(|b| last_before(r.min + b as f64 * width, false) as u32).collect();
+        // A bucket no span starts in (with a margin far above the rounding of the bucket
+        // index) holds its span itself, flagged `EXACT`: most look-ups then need no search.
+        let margin = 1e-6 * width;
+        spans.lut = (0..buckets)
+            .map(|b| {
+                let (x0, x1) = (r.min + b as f64 * width, r.min + (b + 1) as f64 * width);
+                let k = last_before(x0, false);
+                let starts_clear = (k == 0 || ns[k] < x0 - margin) && ns.get(k + 1).is_none_or(|&n| n > x1 + margin);
+                match spans.nonempty.get(k) {
+                    Some(&s) if starts_clear && s < Self::EXACT as usize => s as u32 | Self::EXACT,
+                    _ => k as u32,
+                }
+            })
+            .collect();
         spans
     }
+
+    /// Flag of a look-up entry that is the span itself (see [`Spans::find`]).
+    const EXACT: u32 = 1 << 31;
 
     /// The span index (`s - p`) of `t` in the active range.
     #[inline(always)]
@@ -122,8 +138,13 @@ impl Spans {
         if t >= self.hi {
             return self.last;
         }
-        let b = ((t - self.lo) * self.inv_width) as usize;
-        let mut k = self.lut.get(b).or(self.lut.last()).copied().unwrap_or(0) as usize;
+        // `as i32` (bucket counts are small) is a cheaper conversion than `as usize`.
+        let b = (((t - self.lo) * self.inv_width) as i32).max(0) as usize;
+        let e = self.lut.get(b).or(self.lut.last()).copied().unwrap_or(0);
+        if e & Self::EXACT != 0 {
+            return (e & !Self::EXACT) as usize;
+        }
+        let mut k = e as usize;
         while k + 1 < self.nonempty_start.len() && self.nonempty_start[k + 1] <= t {
             k += 1;
         }
@@ -477,11 +498,40 @@ mod tests {
             for (spans, kv, r) in [(&c.u, &s.u, s.urange), (&c.v, &s.v, s.vrange)] {
                 // Every knot in the range, the range ends, and many points between.
                 let mut ts: Vec<f64> = kv.knots.iter().copied().filter(|&t| t >= r.min && t <= r.max).collect();
+                // One ulp either side of every knot (the look-up's bucket borders are near them).
+                let near: Vec<f64> = ts.iter().flat_map(|&t| [t.next_down(), t.next_up()]).filter(|&t| t >= r.min && t <= r.max).collect();
+                ts.extend(near);
                 ts.extend((0..=997).map(|i| r.lerp(i as f64 / 997.0)));
                 ts.extend([r.min, r.max]);
                 for t in ts {
                     assert_eq!(spans.find(t), kv.find_span_in(t, r.max) + 1 - kv.order, "t = {t}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn span_lookup_matches_find_span_with_knots_on_bucket_borders() {
+        // Uniform knots over the whole range fall exactly on the look-up's bucket borders; a
+        // range cut at a knot and at a quarter of a span shifts them off.
+        for (umin, umax) in [(0.0, 1.0), (0.25, 0.8125), (0.1, 0.9)] {
+            let kn = [0.0, 0.0, 0.0, 0.0, 0.25, 0.5, 0.75, 1.0, 1.0, 1.0, 1.0];
+            let pts: Vec<f64> = (0..49).flat_map(|i| [(i % 7) as f64, (i / 7) as f64, ((i * 3) % 5) as f64]).collect();
+            let json = format!(
+                r#"{{"nu":7,"nv":7,"uorder":4,"vorder":4,"uknot":{kn:?},"vknot":{kn:?},"P":{pts:?},"umin":{umin},"umax":{umax},"vmin":0,"vmax":1}}"#
+            );
+            let p = Patch::from_json(&json).unwrap();
+            let s = p.surface();
+            let c = Sampler::new(s, 1e-3).cells.unwrap();
+            for (spans, kv, r) in [(&c.u, &s.u, s.urange), (&c.v, &s.v, s.vrange)] {
+                let buckets = spans.lut.len();
+                let mut ts: Vec<f64> = (0..=buckets).map(|b| r.lerp(b as f64 / buckets as f64)).collect();
+                ts.extend(kv.knots.iter().copied());
+                let near: Vec<f64> = ts.iter().flat_map(|&t| [t.next_down(), t, t.next_up()]).collect();
+                for t in near.into_iter().filter(|&t| t >= r.min && t <= r.max) {
+                    assert_eq!(spans.find(t), kv.find_span_in(t, r.max) + 1 - kv.order, "range {r:?}, t = {t}");
+                }
+                assert!(spans.lut.iter().any(|e| e & Spans::EXACT != 0), "most buckets hold their span");
             }
         }
     }

@@ -32,6 +32,10 @@ use crate::trim::TrimRegion;
 pub(crate) struct TrimVertex {
     pub pos: Point2<f64>,
     pub uv: DVec2,
+    /// For a seed point, whether it is kept: seeds lie strictly inside one region (away from
+    /// every constraint), so every face they are a corner of has their label. `None` for
+    /// constraint and refinement vertices.
+    pub kept: Option<bool>,
 }
 
 impl HasPosition for TrimVertex {
@@ -62,7 +66,7 @@ impl Scaling {
         self.origin + DVec2::new(p.x, p.y) / self.scale
     }
     pub fn vertex(&self, uv: DVec2) -> TrimVertex {
-        TrimVertex { pos: self.to_plane(uv), uv }
+        TrimVertex { pos: self.to_plane(uv), uv, kept: None }
     }
 }
 
@@ -92,12 +96,15 @@ impl TrimCdt {
     /// [`TrimRegion::contains`] (the crate's single rule). Faces never straddle a constraint, so
     /// the centroid decides the whole face; classifying each face (rather than one point per
     /// region of faces connected across non-constraint edges) stays right even where clipping a
-    /// loop to the range leaves a region open.
+    /// loop to the range leaves a region open. A face with a seed corner takes the seed's label,
+    /// which `contains` gave it (the same rule, at a point of the same region).
     pub fn classify(&self, region: &TrimRegion) -> Vec<Option<bool>> {
         let mut labels = vec![None; self.cdt.num_all_faces()];
         for face in self.cdt.inner_faces() {
-            let [a, b, c] = face.vertices().map(|v| v.data().uv);
-            labels[face.fix().index()] = Some(region.contains((a + b + c) / 3.0));
+            let v = face.vertices().map(|v| *v.data());
+            let seed = v.iter().find_map(|v| v.kept);
+            let [a, b, c] = v.map(|v| v.uv);
+            labels[face.fix().index()] = Some(seed.unwrap_or_else(|| region.contains((a + b + c) / 3.0)));
         }
         labels
     }
@@ -247,12 +254,17 @@ impl CdtInput {
     ///
     /// # Errors
     /// When spade rejects a vertex (a non-finite coordinate: not reachable for a valid patch).
-    pub fn triangulate(self, scaling: Scaling, seeds: &[DVec2]) -> Result<TrimCdt, String> {
+    ///
+    /// `seeds` are interior points with their labels (see [`TrimVertex::kept`]).
+    pub fn triangulate(self, scaling: Scaling, seeds: &[(DVec2, bool)]) -> Result<TrimCdt, String> {
         // The range chain (appended last by `add_range_boundary`) and the seeds are bulk-loaded;
         // loop and crease vertices are inserted afterwards, in order, each next to the last.
         let split = self.chain_start.min(self.verts.len());
-        let verts: Vec<TrimVertex> =
-            self.verts[split..].iter().chain(seeds).map(|&uv| scaling.vertex(uv)).collect();
+        let verts: Vec<TrimVertex> = self.verts[split..]
+            .iter()
+            .map(|&uv| scaling.vertex(uv))
+            .chain(seeds.iter().map(|&(uv, kept)| TrimVertex { kept: Some(kept), ..scaling.vertex(uv) }))
+            .collect();
         let (early, late): (Vec<[usize; 2]>, Vec<[usize; 2]>) =
             self.edges.iter().partition(|e| e[0] >= split && e[1] >= split);
         let early = early.into_iter().map(|[a, b]| [a - split, b - split]).collect();
@@ -282,7 +294,7 @@ impl CdtInput {
         // Constraints crossing earlier ones (loops that cross each other): split at crossings.
         for [a, b] in pending {
             if a != b {
-                cdt.add_constraint_and_split(a, b, |p| TrimVertex { pos: p, uv: scaling.to_uv(p) });
+                cdt.add_constraint_and_split(a, b, |p| TrimVertex { pos: p, uv: scaling.to_uv(p), kept: None });
             }
         }
         Ok(TrimCdt { cdt, scaling })

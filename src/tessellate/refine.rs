@@ -176,6 +176,7 @@ pub(crate) fn run_inner(
     r.trim_checked = pre_pass <= 1.0;
     r.tol_uv = tol_uv;
     r.min_angle = min_angle;
+    r.cos_min_angle = min_angle.cos();
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
     r.region.rebuild_bands();
@@ -296,6 +297,8 @@ struct Refiner<'a> {
     /// Whether measures include the shape test, and its smallest angle (radians; 0: none).
     shaped: bool,
     min_angle: f64,
+    /// `cos(min_angle)`.
+    cos_min_angle: f64,
     /// How many more points the shape test may add.
     shape_budget: usize,
     /// Loop edges by their end points (built on the first boundary split).
@@ -339,7 +342,7 @@ impl<'a> Refiner<'a> {
             p3: Vec::with_capacity(2 * n),
             kept_face,
             mid: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
-            quarter: HashMap::default(),
+            quarter: HashMap::with_capacity_and_hasher(4 * n, BuildFast::default()),
             tris: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
             target,
             max_edge,
@@ -347,6 +350,7 @@ impl<'a> Refiner<'a> {
             full: false,
             shaped: false,
             min_angle: 0.0,
+            cos_min_angle: 1.0,
             shape_budget: 0,
             loop_edges: None,
             trim_checked: true,
@@ -425,7 +429,7 @@ impl<'a> Refiner<'a> {
         let mut locked: Vec<u32> = vec![u32::MAX; self.p3.len()];
         let mut next_bad = Vec::new();
         let mut accepted: Vec<([u32; 3], Insert)> = Vec::new();
-        let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::default();
+        let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::with_capacity_and_hasher(256, BuildFast::default());
         for round in 0..MAX_ROUNDS as u32 {
             if bad.is_empty() {
                 break;
@@ -566,14 +570,22 @@ impl<'a> Refiner<'a> {
         m
     }
 
+    /// The uv, plane position and surface point of a triangle's corners (written out: `[_; 3]::map`
+    /// was not inlined here, and these run for every measure).
+    #[inline(always)]
+    fn corners(&self, tri: [u32; 3]) -> ([DVec2; 3], [spade::Point2<f64>; 3], [DVec3; 3]) {
+        let v = |k: usize| *self.t.cdt.vertex(FixedVertexHandle::from_index(tri[k] as usize)).data();
+        let (a, b, c) = (v(0), v(1), v(2));
+        let p = |k: usize| self.p3[tri[k] as usize];
+        ([a.uv, b.uv, c.uv], [a.pos, b.pos, c.pos], [p(0), p(1), p(2)])
+    }
+
     /// Measures one triangle (vertex indices in CCW order, constraint flags of its edges
     /// `v0v1, v1v2, v2v0`): 3D error at its edge midpoints (cached per edge) and centroid, plus
     /// the quadratic model the edge midpoints determine at three interior points; for loop
     /// edges whose trim criteria the pre-pass did not guarantee, their trim error too.
     fn measure(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
-        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
-        let pl = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).position());
-        let p = tri.map(|v| self.p3[v as usize]);
+        let (uv, pl, p) = self.corners(tri);
         let area2 = (pl[1].x - pl[0].x) * (pl[2].y - pl[0].y) - (pl[1].y - pl[0].y) * (pl[2].x - pl[0].x);
         let mut e = [DVec3::ZERO; 3];
         // (error length, uv) of the worst edge midpoint on a non-constraint edge.
@@ -654,8 +666,7 @@ impl<'a> Refiner<'a> {
     /// Adds the error at the quarter points of the triangle's edges (cached per edge; for loop
     /// edges the refiner measures, their trim error there too) to `m`.
     fn extend(&mut self, mut m: Measure, tri: [u32; 3], con: [bool; 3]) -> Measure {
-        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
-        let p = tri.map(|v| self.p3[v as usize]);
+        let (uv, _, p) = self.corners(tri);
         let mut worst = (0.0f64, None);
         for k in 0..3 {
             let j = (k + 1) % 3;

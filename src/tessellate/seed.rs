@@ -59,12 +59,13 @@ fn breaks(knots: &[f64], r: Interval) -> Vec<f64> {
     b
 }
 
-/// The seed points (uv), or `Err(count)` when there would be more than `limit` of them.
+/// The seed points (uv) with whether each is kept (grid points are, hole centres are not), or
+/// `Err(count)` when there would be more than `limit` of them.
 pub(super) fn seeds(
     s: &Seeding<'_>,
     constraints: impl Iterator<Item = (DVec2, DVec2)>,
     limit: usize,
-) -> Result<Vec<DVec2>, usize> {
+) -> Result<Vec<(DVec2, bool)>, usize> {
     let surface = s.surface;
     let ub = breaks(surface.u_knots().knots(), surface.u_range());
     let vb = breaks(surface.v_knots().knots(), surface.v_range());
@@ -202,7 +203,7 @@ pub(super) fn seeds(
                     let (jx, jy) = jitter(out.len());
                     let p = DVec2::new(ub[i] + (a as f64 + shift + jx) * hu, vb[j] + (b as f64 + 0.5 + jy) * hv);
                     if !near(p, r) && s.region.contains(p) {
-                        out.push(p);
+                        out.push((p, true));
                     }
                 }
             }
@@ -215,7 +216,7 @@ pub(super) fn seeds(
     for lp in s.region.loops() {
         if let Some(c) = hole_centre(s, &lp.points) {
             if !near(c, CLEARANCE * loop_size(&lp.points, sc)) {
-                out.push(c);
+                out.push((c, false));
             }
         }
     }

@@ -82,7 +82,7 @@ impl Refiner<'_> {
     ///
     /// Also returns the metric's anisotropy: its smaller principal scale over its larger one.
     pub(super) fn metric_angle(&self, tri: [u32; 3]) -> (f64, f64) {
-        let p = tri.map(|v| self.p3[v as usize]);
+        let p = [self.p3[tri[0] as usize], self.p3[tri[1] as usize], self.p3[tri[2] as usize]];
         let e1 = (p[1] - p[0]).normalize_or_zero();
         let n = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
         let e2 = n.cross(e1);
@@ -124,7 +124,7 @@ impl Refiner<'_> {
         if m.bad || self.min_angle <= 0.0 {
             return m;
         }
-        let p = tri.map(|v| self.p3[v as usize]);
+        let p = [self.p3[tri[0] as usize], self.p3[tri[1] as usize], self.p3[tri[2] as usize]];
         // Squared edge lengths; the smallest angle is opposite the shortest edge (law of
         // cosines: no trigonometry for the many triangles that pass).
         let l2 = [0, 1, 2].map(|k| p[k].distance_squared(p[(k + 1) % 3]));
@@ -136,7 +136,7 @@ impl Refiner<'_> {
         if longest2 < min_size * min_size || c2.sqrt() <= 1e-9 * self.target {
             return m;
         }
-        if a2 + b2 - c2 <= 2.0 * self.min_angle.cos() * (a2 * b2).sqrt() {
+        if a2 + b2 - c2 <= 2.0 * self.cos_min_angle * (a2 * b2).sqrt() {
             return m; // the smallest angle is at least the bound
         }
         // Well shaped in the error metric; or where the metric is strongly anisotropic (a
