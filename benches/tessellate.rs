@@ -41,7 +41,8 @@ fn dense_deviation(patch: &Patch, mesh: &Mesh) -> f64 {
 }
 
 /// CPU time of this thread in seconds (Linux `/proc/thread-self/stat`, 100 Hz ticks); `None`
-/// elsewhere. Unlike wall time it is not inflated by other processes on a loaded machine.
+/// elsewhere. Unlike wall time it is not inflated by other processes waiting for the CPU; in a
+/// virtual machine it still includes time the hypervisor steals from this vCPU.
 fn thread_cpu_seconds() -> Option<f64> {
     let s = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
     let rest = &s[s.rfind(')')? + 2..];
@@ -75,8 +76,23 @@ fn report(name: &str, patch: &Patch, opts: &TessellateOptions) {
         dense_deviation(patch, &mesh) / t
     );
     if let Some(cpu) = cpu_time_per_call(patch, opts) {
-        println!("    CPU time per call (this thread, unaffected by load): {:.3} ms", cpu * 1e3);
+        println!("    CPU time per call (this thread): {:.3} ms", cpu * 1e3);
     }
+    println!("    fastest batch (40 batches of 25 calls, wall): {:.3} ms per call", fastest_batch(patch, opts) * 1e3);
+}
+
+/// Seconds per call of the fastest of 40 batches of 25 calls: the batch least disturbed by other
+/// processes and by CPU steal, so the steadiest estimate of the cost itself on a shared machine.
+fn fastest_batch(patch: &Patch, opts: &TessellateOptions) -> f64 {
+    (0..40)
+        .map(|_| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..25 {
+                black_box(tessellate(black_box(patch), black_box(opts)).ok());
+            }
+            t0.elapsed().as_secs_f64() / 25.0
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn benches(c: &mut Criterion) {

@@ -27,7 +27,7 @@
 //! inserted into the [`TrimRegion`]'s loop so the region keeps matching the mesh boundary; a
 //! straight edge (range side, crease) at its uv midpoint.
 
-use std::collections::HashMap;
+use std::collections::{hash_map, HashMap};
 
 use glam::{DVec2, DVec3};
 use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
@@ -555,18 +555,28 @@ impl<'a> Refiner<'a> {
         // Rotate so the key is unique per triangle but keeps the CCW order.
         let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
         let key = [tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]];
-        let mut m = match self.tris.get(&key) {
-            Some(m) if (m.full || !self.full) && (m.shaped || !self.shaped) => return *m,
-            Some(m) => *m,
-            None => self.measure(tri, con),
+        // One hash look-up: the map is taken out while the measure (which needs `self`) runs.
+        let mut tris = std::mem::take(&mut self.tris);
+        let entry = tris.entry(key);
+        let cached = match &entry {
+            hash_map::Entry::Occupied(o) => Some(*o.get()),
+            hash_map::Entry::Vacant(_) => None,
         };
-        if self.full && !m.full {
-            m = self.extend(m, tri, con);
-        }
-        if self.shaped && !m.shaped {
-            m = self.shape_test(m, tri);
-        }
-        self.tris.insert(key, m);
+        let m = match cached {
+            Some(m) if (m.full || !self.full) && (m.shaped || !self.shaped) => m,
+            _ => {
+                let mut m = cached.unwrap_or_else(|| self.measure(tri, con));
+                if self.full && !m.full {
+                    m = self.extend(m, tri, con);
+                }
+                if self.shaped && !m.shaped {
+                    m = self.shape_test(m, tri);
+                }
+                entry.insert_entry(m);
+                m
+            }
+        };
+        self.tris = tris;
         m
     }
 
