@@ -36,7 +36,7 @@ fn main() {
         let patch = ed.patch().expect("valid").clone();
         let tol = 1e-3 * preview::model_size(&patch);
         let t = Instant::now();
-        let m = preview::mesh(&patch, tol);
+        let m = preview::mesh(&patch, tol, nurbs_patch::TessellateOptions::DEFAULT_MIN_ANGLE);
         ph[1].push(ms(t));
         tris = m.triangle_count();
         let t = Instant::now();

@@ -29,6 +29,9 @@ pub struct Settings {
     pub patch_json: String,
     /// Tessellation tolerance as a fraction of the model size (control-box diagonal).
     pub tolerance_rel: f64,
+    /// The smallest angle (degrees) the tessellator aims for where the tolerance allows
+    /// ([`nurbs_patch::TessellateOptions::min_angle`]; 0 is off).
+    pub min_angle: f64,
     /// 3D view layers.
     pub show: Show3d,
     /// 3D camera.
@@ -44,6 +47,7 @@ impl Default for Settings {
         Settings {
             patch_json: example(DEFAULT_EXAMPLE).unwrap_or_default().to_string(),
             tolerance_rel: 1.0e-3,
+            min_angle: nurbs_patch::TessellateOptions::DEFAULT_MIN_ANGLE,
             show: Show3d::default(),
             camera: Camera::default(),
             mesh_overlay: false,
@@ -91,7 +95,7 @@ fn since(t: web_time::Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1000.0
 }
 
-type SceneKey = (u64, Option<(u64, u64)>, u32, u32, bool);
+type SceneKey = (u64, Option<(u64, u64, u64)>, u32, u32, bool);
 
 /// A UI action, run at the end of the frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -126,7 +130,7 @@ pub struct EditorApp {
     pub editor: Editor,
     /// The current display mesh (of the last valid patch).
     pub mesh: PreviewMesh,
-    mesh_key: Option<(u64, u64)>,
+    mesh_key: Option<(u64, u64, u64)>,
     scene: Option<(SceneKey, Option<nurbs_patch::diagram::Scene>)>,
     gpu: Arc<GpuData>,
     renderer: Renderer,
@@ -201,9 +205,9 @@ impl EditorApp {
         self.editor.patch().map_or(self.settings.tolerance_rel, |p| self.settings.tolerance_rel * preview::model_size(p))
     }
 
-    /// Re-meshes when the valid patch or the tolerance changed.
+    /// Re-meshes when the valid patch, the tolerance or the smallest angle changed.
     pub fn refresh_mesh(&mut self) {
-        let key = (self.editor.patch_revision(), self.settings.tolerance_rel.to_bits());
+        let key = (self.editor.patch_revision(), self.settings.tolerance_rel.to_bits(), self.settings.min_angle.to_bits());
         if self.mesh_key == Some(key) {
             return;
         }
@@ -211,7 +215,7 @@ impl EditorApp {
         let Some(patch) = self.editor.patch() else { return };
         let tol = self.tolerance();
         let t0 = web_time::Instant::now();
-        self.mesh = preview::mesh(patch, tol);
+        self.mesh = preview::mesh(patch, tol, self.settings.min_angle);
         self.timings.tessellate = self.mesh.ms;
         let t = web_time::Instant::now();
         let iso = preview::isoparms(patch, ISO_PER_SPAN, self.mesh.region.as_deref());
@@ -436,6 +440,7 @@ impl EditorApp {
             "maxDeviation": self.mesh.max_deviation,
             "tolerance": self.tolerance(),
             "toleranceRel": self.settings.tolerance_rel,
+            "minAngle": self.settings.min_angle,
             "remeshMs": self.timings.remesh,
             "frameMs": self.timings.ui,
             "timings": self.timings,

@@ -325,6 +325,18 @@ fn tess_ui(ui: &mut Ui, app: &mut EditorApp) {
             app.settings.tolerance_rel = 1.0e-3;
         }
     });
+    ui.horizontal(|ui| {
+        ui.label("min angle");
+        let r = ui
+            .add(egui::Slider::new(&mut app.settings.min_angle, 0.0..=30.0).suffix("°").max_decimals(1))
+            .on_hover_text("the smallest angle refinement aims for where the tolerance allows (0: off, fewest triangles)");
+        app.rects.insert("min_angle_slider".into(), r.rect);
+        let r = ui.small_button("default").on_hover_text("the core's default: 20°");
+        app.rects.insert("min_angle_default".into(), r.rect);
+        if r.clicked() {
+            app.settings.min_angle = nurbs_patch::TessellateOptions::DEFAULT_MIN_ANGLE;
+        }
+    });
     let m = &app.mesh;
     egui::Grid::new("stats").num_columns(2).show(ui, |ui| {
         ui.label("vertices");

@@ -50,12 +50,16 @@ pub fn model_size(patch: &Patch) -> f64 {
     if d.is_finite() && d > 0.0 { d } else { 1.0 }
 }
 
-/// Tessellates `patch` to `tolerance` (absolute, model units) with the core.
+/// Tessellates `patch` to `tolerance` (absolute, model units) with the core, aiming for
+/// triangles no sharper than `min_angle` degrees where the tolerance allows (0: off).
 #[must_use]
-pub fn mesh(patch: &Patch, tolerance: f64) -> PreviewMesh {
+pub fn mesh(patch: &Patch, tolerance: f64, min_angle: f64) -> PreviewMesh {
     let t0 = web_time::Instant::now();
     // Bounded so that a tiny tolerance on a big patch cannot stall the page.
-    let opts = TessellateOptions::DEFAULT.with_tolerance(tolerance).with_max_triangles(MAX_TRIANGLES);
+    let opts = TessellateOptions::DEFAULT
+        .with_tolerance(tolerance)
+        .with_max_triangles(MAX_TRIANGLES)
+        .with_min_angle(min_angle);
     let result = nurbs_patch::tessellate::tessellate_with_region(patch, &opts);
     let ms = t0.elapsed().as_secs_f64() * 1000.0;
     match result {
