@@ -27,7 +27,7 @@
 //! inserted into the [`TrimRegion`]'s loop so the region keeps matching the mesh boundary; a
 //! straight edge (range side, crease) at its uv midpoint.
 
-use std::collections::HashMap;
+use std::collections::{hash_map, HashMap};
 
 use glam::{DVec2, DVec3};
 use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
@@ -176,8 +176,10 @@ pub(crate) fn run_inner(
     r.trim_checked = pre_pass <= 1.0;
     r.tol_uv = tol_uv;
     r.min_angle = min_angle;
+    r.cos_min_angle = min_angle.cos();
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
+    r.region.rebuild_bands();
     let (t, kept, max_dev, region, stats, sampler) = (r.t, r.kept, r.max_dev, r.region, r.stats, r.sampler);
     let p3 = r.p3;
     // Extract the mesh.
@@ -295,6 +297,8 @@ struct Refiner<'a> {
     /// Whether measures include the shape test, and its smallest angle (radians; 0: none).
     shaped: bool,
     min_angle: f64,
+    /// `cos(min_angle)`.
+    cos_min_angle: f64,
     /// How many more points the shape test may add.
     shape_budget: usize,
     /// Loop edges by their end points (built on the first boundary split).
@@ -308,6 +312,8 @@ struct Refiner<'a> {
     stats: RefineStats,
     kept: Vec<[u32; 3]>,
     max_dev: f64,
+    /// Scratch: the faces around a new vertex.
+    fan: Vec<spade::handles::FixedFaceHandle<InnerTag>>,
 }
 
 impl<'a> Refiner<'a> {
@@ -336,7 +342,7 @@ impl<'a> Refiner<'a> {
             p3: Vec::with_capacity(2 * n),
             kept_face,
             mid: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
-            quarter: HashMap::default(),
+            quarter: HashMap::with_capacity_and_hasher(4 * n, BuildFast::default()),
             tris: HashMap::with_capacity_and_hasher(8 * n, BuildFast::default()),
             target,
             max_edge,
@@ -344,6 +350,7 @@ impl<'a> Refiner<'a> {
             full: false,
             shaped: false,
             min_angle: 0.0,
+            cos_min_angle: 1.0,
             shape_budget: 0,
             loop_edges: None,
             trim_checked: true,
@@ -356,6 +363,7 @@ impl<'a> Refiner<'a> {
             stats: RefineStats::default(),
             kept: Vec::new(),
             max_dev: 0.0,
+            fan: Vec::with_capacity(16),
         };
         r.fill_points();
         r
@@ -421,7 +429,7 @@ impl<'a> Refiner<'a> {
         let mut locked: Vec<u32> = vec![u32::MAX; self.p3.len()];
         let mut next_bad = Vec::new();
         let mut accepted: Vec<([u32; 3], Insert)> = Vec::new();
-        let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::default();
+        let mut seen_round: HashMap<[u32; 3], (), BuildFast> = HashMap::with_capacity_and_hasher(256, BuildFast::default());
         for round in 0..MAX_ROUNDS as u32 {
             if bad.is_empty() {
                 break;
@@ -449,13 +457,13 @@ impl<'a> Refiner<'a> {
             seen_round.clear();
             for &(tri, ins) in &accepted {
                 let added = match ins {
-                    Insert::At(uv) => self.insert_and_measure(uv, &mut seen_round, &mut next_bad),
+                    Insert::At(uv) => self.insert_and_measure(uv, tri[0], &mut seen_round, &mut next_bad),
                     Insert::Split(a, b) => {
                         self.split_edge(a, b, &mut seen_round, &mut next_bad) || {
                             // Not splittable: the centroid instead.
                             let c = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
                             face_exists(&self.t, tri)
-                                && self.insert_and_measure((c[0] + c[1] + c[2]) / 3.0, &mut seen_round, &mut next_bad)
+                                && self.insert_and_measure((c[0] + c[1] + c[2]) / 3.0, tri[0], &mut seen_round, &mut next_bad)
                         }
                     }
                     Insert::Shape => self.improve_shape(tri, &mut seen_round, &mut next_bad),
@@ -470,17 +478,19 @@ impl<'a> Refiner<'a> {
         Ok(kept_count)
     }
 
-    /// Inserts a point at `uv` (inside a kept face or on an edge between kept faces), labels
+    /// Inserts a point at `uv` (inside a kept face or on an edge between kept faces; `near` is a
+    /// vertex close to it, where the point location starts), labels
     /// and measures the new faces (each once per `seen`), and appends the bad ones to `bad`.
     /// Returns whether a vertex was added.
     fn insert_and_measure(
         &mut self,
         uv: DVec2,
+        near: u32,
         seen: &mut HashMap<[u32; 3], (), BuildFast>,
         bad: &mut Vec<(f64, [u32; 3], Insert)>,
     ) -> bool {
         let before = self.t.cdt.num_vertices();
-        let Some(h) = self.t.insert(uv) else { return false };
+        let Some(h) = self.t.insert(uv, near) else { return false };
         if h.index() < before {
             return false; // an existing vertex: nothing changed
         }
@@ -493,11 +503,14 @@ impl<'a> Refiner<'a> {
             self.label_fan_and_measure(h, seen, bad);
             return true;
         }
-        let faces: Vec<_> = v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()).collect();
-        for f in faces {
+        let mut faces = std::mem::take(&mut self.fan);
+        faces.clear();
+        faces.extend(v.out_edges().filter_map(|e| e.face().as_inner()).map(|f| f.fix()));
+        for &f in &faces {
             self.kept_face[f.index()] = true;
             self.measure_new(f, seen, bad);
         }
+        self.fan = faces;
         true
     }
 
@@ -542,19 +555,39 @@ impl<'a> Refiner<'a> {
         // Rotate so the key is unique per triangle but keeps the CCW order.
         let r = (0..3).min_by_key(|&k| tri[k]).unwrap_or(0);
         let key = [tri[r], tri[(r + 1) % 3], tri[(r + 2) % 3]];
-        let mut m = match self.tris.get(&key) {
-            Some(m) if (m.full || !self.full) && (m.shaped || !self.shaped) => return *m,
-            Some(m) => *m,
-            None => self.measure(tri, con),
+        // One hash look-up: the map is taken out while the measure (which needs `self`) runs.
+        let mut tris = std::mem::take(&mut self.tris);
+        let entry = tris.entry(key);
+        let cached = match &entry {
+            hash_map::Entry::Occupied(o) => Some(*o.get()),
+            hash_map::Entry::Vacant(_) => None,
         };
-        if self.full && !m.full {
-            m = self.extend(m, tri, con);
-        }
-        if self.shaped && !m.shaped {
-            m = self.shape_test(m, tri);
-        }
-        self.tris.insert(key, m);
+        let m = match cached {
+            Some(m) if (m.full || !self.full) && (m.shaped || !self.shaped) => m,
+            _ => {
+                let mut m = cached.unwrap_or_else(|| self.measure(tri, con));
+                if self.full && !m.full {
+                    m = self.extend(m, tri, con);
+                }
+                if self.shaped && !m.shaped {
+                    m = self.shape_test(m, tri);
+                }
+                entry.insert_entry(m);
+                m
+            }
+        };
+        self.tris = tris;
         m
+    }
+
+    /// The uv, plane position and surface point of a triangle's corners (written out: `[_; 3]::map`
+    /// was not inlined here, and these run for every measure).
+    #[inline(always)]
+    fn corners(&self, tri: [u32; 3]) -> ([DVec2; 3], [spade::Point2<f64>; 3], [DVec3; 3]) {
+        let v = |k: usize| *self.t.cdt.vertex(FixedVertexHandle::from_index(tri[k] as usize)).data();
+        let (a, b, c) = (v(0), v(1), v(2));
+        let p = |k: usize| self.p3[tri[k] as usize];
+        ([a.uv, b.uv, c.uv], [a.pos, b.pos, c.pos], [p(0), p(1), p(2)])
     }
 
     /// Measures one triangle (vertex indices in CCW order, constraint flags of its edges
@@ -562,9 +595,7 @@ impl<'a> Refiner<'a> {
     /// the quadratic model the edge midpoints determine at three interior points; for loop
     /// edges whose trim criteria the pre-pass did not guarantee, their trim error too.
     fn measure(&mut self, tri: [u32; 3], con: [bool; 3]) -> Measure {
-        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
-        let pl = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).position());
-        let p = tri.map(|v| self.p3[v as usize]);
+        let (uv, pl, p) = self.corners(tri);
         let area2 = (pl[1].x - pl[0].x) * (pl[2].y - pl[0].y) - (pl[1].y - pl[0].y) * (pl[2].x - pl[0].x);
         let mut e = [DVec3::ZERO; 3];
         // (error length, uv) of the worst edge midpoint on a non-constraint edge.
@@ -645,8 +676,7 @@ impl<'a> Refiner<'a> {
     /// Adds the error at the quarter points of the triangle's edges (cached per edge; for loop
     /// edges the refiner measures, their trim error there too) to `m`.
     fn extend(&mut self, mut m: Measure, tri: [u32; 3], con: [bool; 3]) -> Measure {
-        let uv = tri.map(|v| self.t.cdt.vertex(FixedVertexHandle::from_index(v as usize)).data().uv);
-        let p = tri.map(|v| self.p3[v as usize]);
+        let (uv, _, p) = self.corners(tri);
         let mut worst = (0.0f64, None);
         for k in 0..3 {
             let j = (k + 1) % 3;
