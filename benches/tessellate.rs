@@ -6,6 +6,7 @@
 //!
 //! Run: `cargo bench --bench tessellate` (single-threaded; note the machine's load).
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented fn
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};

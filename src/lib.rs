@@ -20,6 +20,8 @@
 //! # Ok(()) }
 //! ```
 #![deny(rustdoc::broken_intra_doc_links)]
+// `!(x > 0.0)` is this crate's NaN-safe "not positive" test (true for NaN too), used on purpose.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod basis;
 pub mod curve;

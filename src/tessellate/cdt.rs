@@ -55,14 +55,14 @@ pub(crate) struct Scaling {
 }
 
 impl Scaling {
-    pub fn to_plane(&self, uv: DVec2) -> Point2<f64> {
+    pub fn to_plane(self, uv: DVec2) -> Point2<f64> {
         let p = (uv - self.origin) * self.scale;
         // spade rejects non-zero magnitudes below 2^-142; such offsets are far below any
         // meaningful resolution of a plane spanning about 1.
         let flush = |x: f64| if x.abs() < 1e-40 { 0.0 } else { x };
         Point2::new(flush(p.x), flush(p.y))
     }
-    pub fn to_uv(&self, p: Point2<f64>) -> DVec2 {
+    pub fn to_uv(self, p: Point2<f64>) -> DVec2 {
         self.origin + DVec2::new(p.x, p.y) / self.scale
     }
     pub fn vertex(&self, uv: DVec2) -> TrimVertex {
