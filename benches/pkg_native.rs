@@ -1,7 +1,8 @@
 //! Native counterpart of `scripts/bench-node.mjs`: the same workloads (JSON files written by
 //! `scripts/bench-workloads.mjs`) through the same core calls the WASM package makes, timed the
 //! same way, so `scripts/bench-node.sh` can print the WASM / native ratio.
-//! Usage: `cargo bench --bench pkg_native -- <workdir>`.
+//! Usage: `cargo bench --bench pkg_native -- <workdir>`; `BENCH_SECONDS` (default 2) is the timed
+//! time per workload, as for the WASM side.
 
 use std::time::Instant;
 
@@ -27,6 +28,7 @@ fn main() {
         return;
     };
     let read = |name: &str| std::fs::read_to_string(format!("{dir}/{name}")).expect("workload file");
+    let seconds: f64 = std::env::var("BENCH_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(2.0);
     let n = 1000;
     let grid: Vec<f64> = (0..n).map(|k| k as f64 / (n - 1) as f64).collect();
     for (name, file, normals) in [
@@ -44,7 +46,7 @@ fn main() {
                 s.evaluate_grid_flat(&grid, &grid, &mut pts, normals.then_some(&mut nrm[..])).expect("in range");
                 std::hint::black_box((&pts, &nrm));
             },
-            2.0,
+            seconds,
         );
         println!(
             "{{\"bench\":\"{name}\",\"points\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs},\"mpoints_per_s\":{}}}",
@@ -56,7 +58,7 @@ fn main() {
     let tolerance: f64 = read("w3.tolerance").trim().parse().expect("tolerance");
     let opts = TessellateOptions::DEFAULT.with_tolerance(tolerance);
     let mesh = tessellate(&patch, &opts).expect("W3 tessellates");
-    let (best, median, runs) = time(|| drop(std::hint::black_box(tessellate(&patch, &opts))), 2.0);
+    let (best, median, runs) = time(|| drop(std::hint::black_box(tessellate(&patch, &opts))), seconds);
     println!(
         "{{\"bench\":\"tessellate-w3\",\"tolerance\":{tolerance},\"triangles\":{},\"max_deviation\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs}}}",
         mesh.indices.len() / 3,

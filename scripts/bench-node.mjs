@@ -1,6 +1,7 @@
 // Node benchmark of the npm package (WASM): module init, evaluation on a 1000x1000 grid
 // (8x8 bicubic, clamped non-uniform; positions, rational positions, positions + normals) and
 // tessellation of W3. Prints one JSON line per figure. Usage: node scripts/bench-node.mjs <workdir>
+// Environment: BENCH_SECONDS (timed seconds per workload, default 2), BENCH_INIT=0 skips init.
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { bicubic8x8, w3, w3Tolerance, writeWorkloads } from './bench-workloads.mjs';
@@ -9,15 +10,19 @@ const entry = new URL('../pkg/node.js', import.meta.url);
 const dir = process.argv[2];
 if (dir) writeWorkloads(dir);
 
+const seconds = Number(process.env.BENCH_SECONDS || 2);
+
 // Init: a fresh process per sample, timing the import (read + compile + instantiate).
-const initMs = [];
-for (let k = 0; k < 7; k++) {
-  const out = execFileSync(process.execPath, ['--input-type=module', '-e',
-    `const t0 = performance.now(); await import(${JSON.stringify(entry.href)}); console.log(performance.now() - t0);`]);
-  initMs.push(Number(out.toString().trim()));
+if (process.env.BENCH_INIT !== '0') {
+  const initMs = [];
+  for (let k = 0; k < 7; k++) {
+    const out = execFileSync(process.execPath, ['--input-type=module', '-e',
+      `const t0 = performance.now(); await import(${JSON.stringify(entry.href)}); console.log(performance.now() - t0);`]);
+    initMs.push(Number(out.toString().trim()));
+  }
+  initMs.sort((a, b) => a - b);
+  console.log(JSON.stringify({ bench: 'init', median_ms: initMs[3], min_ms: initMs[0], max_ms: initMs[6] }));
 }
-initMs.sort((a, b) => a - b);
-console.log(JSON.stringify({ bench: 'init', median_ms: initMs[3], min_ms: initMs[0], max_ms: initMs[6] }));
 
 const { NurbsPatch } = await import(entry.href);
 
@@ -26,7 +31,7 @@ const { NurbsPatch } = await import(entry.href);
  * replacement for WebAssembly) while TurboFan compiles it in the background, which took the
  * first 3-5 calls of these workloads (~0.5 s on a loaded 2-core machine; Liftoff code was up to
  * 10x slower here). `first_ms` reports the very first call, as a user's first call gets it. */
-function time(fn, seconds = 2) {
+function time(fn) {
   const t0 = performance.now();
   fn();
   const first = performance.now() - t0;

@@ -88,6 +88,8 @@ fn normals_pairs<const R: bool, S: Sink3 + ?Sized>(
     let order = t.order;
     let w = if R { 4 } else { 3 };
     let zero = f64x2_splat(0.0);
+    // Opaque to LLVM, so it stays one value instead of a constant V8 rebuilds per point.
+    let one = core::hint::black_box(f64x2_splat(1.0));
     let (hv2, k, inf) = (f64x2_splat(lim.hv2), f64x2_splat(lim.k), f64x2_splat(f64::INFINITY));
     // All lanes set while every normal so far is regular (as `Degenerate::regular`).
     let mut ok = f64x2_splat(f64::from_bits(u64::MAX));
@@ -134,10 +136,10 @@ fn normals_pairs<const R: bool, S: Sink3 + ?Sized>(
             let (s, c) = finish2::<R>(&a, &au, &av);
             let sq = |v: v128| f64x2_mul(v, v);
             let c2 = f64x2_add(f64x2_add(sq(c[0]), sq(c[1])), sq(c[2]));
-            let r = f64x2_div(f64x2_splat(1.0), f64x2_sqrt(c2));
+            let r = f64x2_div(one, f64x2_sqrt(c2));
             po.set2(2 * j, s);
             no.set2(2 * j, [f64x2_mul(c[0], r), f64x2_mul(c[1], r), f64x2_mul(c[2], r)]);
-            let g = f64x2_mul(c2, f64x2(h2[0], h2[1]));
+            let g = h2.first_chunk::<2>().map_or(zero, |h2| f64x2_mul(c2, load(h2)));
             (dg[0], dg[1]) = kernels::lanes(g);
             ok = v128_and(ok, v128_and(f64x2_gt(f64x2_mul(g, hv2), k), f64x2_lt(f64x2_abs(g), inf)));
         }
