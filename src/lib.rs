@@ -28,6 +28,7 @@ pub mod curve;
 pub mod diagram;
 pub mod error;
 pub mod export;
+pub(crate) mod fmath;
 pub mod grid;
 pub mod json;
 pub mod knots;

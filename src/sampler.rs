@@ -12,6 +12,7 @@
 //! tolerance is far above that rounding (see [`Sampler::new`]); otherwise, and for very large
 //! patches, it evaluates the surface directly. Mesh vertices are always evaluated directly.
 
+use crate::fmath;
 use glam::{DVec2, DVec3, DVec4};
 
 use std::ops::{Add, Mul};
@@ -227,7 +228,7 @@ impl<'a> Sampler<'a> {
         };
         let n = dx.cross(dy);
         let len = n.length();
-        let m = dx.abs().max_element().max(dy.abs().max_element());
+        let m = [dx.x, dx.y, dx.z, dy.x, dy.y, dy.z].iter().fold(0.0, |m, c| fmath::max(m, c.abs()));
         (len.is_finite() && len > 1e-6 * m * m).then(|| n / len)
     }
 

@@ -27,6 +27,7 @@
 //! inserted into the [`TrimRegion`]'s loop so the region keeps matching the mesh boundary; a
 //! straight edge (range side, crease) at its uv midpoint.
 
+use crate::fmath;
 use std::collections::{hash_map, HashMap};
 
 use glam::{DVec2, DVec3};
@@ -417,7 +418,7 @@ impl<'a> Refiner<'a> {
         for f in faces {
             let (tri, con) = face_info(&self.t, self.t.cdt.face(f));
             let m = self.measured(tri, con);
-            self.max_dev = self.max_dev.max(m.err);
+            self.max_dev = fmath::max(self.max_dev, m.err);
             self.kept.push(tri);
         }
         Ok(())
@@ -612,23 +613,23 @@ impl<'a> Refiner<'a> {
                 .or_insert_with(|| sampler.point(uv[k].lerp(uv[j], 0.5)) - p[k].lerp(p[j], 0.5));
             let mut l = e[k].length();
             if con[k] {
-                l = l.max(self.trim_error(tri[k], tri[j], false));
+                l = fmath::max(l, self.trim_error(tri[k], tri[j], false));
                 if l > worst_con.0 {
                     worst_con = (l, k);
                 }
             } else if l > worst_edge.0 {
                 worst_edge = (l, uv[k].lerp(uv[j], 0.5));
             }
-            err = err.max(l);
+            err = fmath::max(err, l);
         }
         let cuv = (uv[0] + uv[1] + uv[2]) / 3.0;
         let ec = (self.sampler.point(cuv) - (p[0] + p[1] + p[2]) / 3.0).length();
-        err = err.max(ec);
+        err = fmath::max(err, ec);
         // Quadratic model through the vertices (zero) and the edge midpoints:
         // e(l) = 4 (e01 l0 l1 + e12 l1 l2 + e20 l2 l0).
         let model = |l0: f64, l1: f64, l2: f64| 4.0 * (e[0] * l0 * l1 + e[1] * l1 * l2 + e[2] * l2 * l0);
         for (a, b, c) in [(0.5, 0.25, 0.25), (0.25, 0.5, 0.25), (0.25, 0.25, 0.5)] {
-            err = err.max(model(a, b, c).length());
+            err = fmath::max(err, model(a, b, c).length());
         }
         let mut longest = (0.0f64, 0usize);
         for k in 0..3 {
@@ -649,7 +650,7 @@ impl<'a> Refiner<'a> {
         // A constraint edge that is the triangle's worst sample is split too when the triangle is
         // bad only through the quadratic model (which can reach 1.25 times the largest edge
         // error): an interior point would leave that edge, and the model, as they are.
-        if worst_con.0 > self.target || (err > self.target && worst_con.0 > worst_edge.0.max(ec)) {
+        if worst_con.0 > self.target || (err > self.target && worst_con.0 > fmath::max(worst_edge.0, ec)) {
             return m(Some(split(worst_con.1)));
         }
         if too_long && err <= self.target {
@@ -688,7 +689,7 @@ impl<'a> Refiner<'a> {
             });
             let trim = if con[k] { self.trim_error(tri[k], tri[j], true) } else { 0.0 };
             for (i, s) in [0.25, 0.75].into_iter().enumerate() {
-                let l = q[i].max(trim);
+                let l = fmath::max(q[i], trim);
                 if l > worst.0 {
                     let at = if con[k] { Insert::Split(tri[k], tri[j]) } else { Insert::At(uv[a].lerp(uv[b], s)) };
                     worst = (l, Some(at));

@@ -17,6 +17,7 @@
 //! Bisection stops at a depth of [`MAX_DEPTH`] or when the point budget is spent, so it always
 //! terminates; the result is then coarser than asked, never wrong in topology.
 
+use crate::fmath;
 use glam::{DVec2, DVec3};
 
 use crate::model::{Surface, TrimCurve};
@@ -88,8 +89,11 @@ fn needs_split(
     let (ur, vr) = (surface.u_range(), surface.v_range());
     let lo = DVec2::new(ur.min, vr.min);
     let hi = DVec2::new(ur.max, vr.max);
-    let box_dist = |p: DVec2| (lo - p).max(p - hi).max(DVec2::ZERO).length();
-    let far = box_dist(a.uv).min(box_dist(b.uv));
+    let box_dist = |p: DVec2| {
+        let d = |l: f64, x: f64, h: f64| fmath::max(fmath::max(l - x, x - h), 0.0);
+        DVec2::new(d(lo.x, p.x, hi.x), d(lo.y, p.y, hi.y)).length()
+    };
+    let far = fmath::min(box_dist(a.uv), box_dist(b.uv));
     let same_uv2 = (1e-9 * c.tol_uv).powi(2);
     for s in [0.5, 0.25, 0.75] {
         let t = a.t + (b.t - a.t) * s;
@@ -97,7 +101,7 @@ fn needs_split(
         // Away from the active range the uv error only has to stay below a quarter of the
         // distance to it: the polyline then never enters the range where the curve does not, so
         // no point of the range changes side, and a huge loop far outside stays cheap.
-        let tol_uv = c.tol_uv.max(0.25 * far.min(box_dist(uv)));
+        let tol_uv = fmath::max(c.tol_uv, 0.25 * fmath::min(far, box_dist(uv)));
         if dist_to_segment2(uv, a.uv, b.uv) > tol_uv {
             return true;
         }

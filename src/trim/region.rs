@@ -1,5 +1,6 @@
 //! Point-in-loop tests, loop nesting (depth) and the kept-region rule of DECISIONS D6.
 
+use crate::fmath;
 use glam::DVec2;
 
 use super::{FlatLoop, TrimRegion};
@@ -31,7 +32,7 @@ fn side_of_segments(points: &[DVec2], segments: impl Iterator<Item = usize>, p: 
     for i in segments {
         let (a, b) = (points[i], points[if i + 1 == n { 0 } else { i + 1 }]);
         // On the segment?
-        if p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+        if p.x >= fmath::min(a.x, b.x) && p.x <= fmath::max(a.x, b.x) && p.y >= fmath::min(a.y, b.y) && p.y <= fmath::max(a.y, b.y)
             && (b - a).perp_dot(p - a) == 0.0
         {
             return Side::On;

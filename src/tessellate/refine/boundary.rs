@@ -17,6 +17,7 @@
 //! else (beyond the faces beside the edge: another vertex is closer to the edge than the curve's
 //! bulge) is not taken; the triangle falls back to its centroid.
 
+use crate::fmath;
 use std::collections::HashMap;
 
 use glam::DVec2;
@@ -178,7 +179,7 @@ impl Refiner<'_> {
             let c = curve.point(le.t0 + (le.t1 - le.t0) * s);
             let d3 = dist_to_segment3(self.sampler.point(c), pa, pb);
             let duv = dist_to_segment2(c, ua, ub) * uv_scale;
-            err = err.max(d3).max(duv);
+            err = fmath::max(fmath::max(err, d3), duv);
         }
         if let Some(le) = self.loop_edges_mut().get_mut(&key) {
             if full {

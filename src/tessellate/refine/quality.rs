@@ -34,6 +34,7 @@
 //! triangles (unclamped-knots 152 -> 209), most under +15%; at a 5x finer tolerance +26-28%
 //! where the budget stops Ruppert's cascade (W3 +2%).
 
+use crate::fmath;
 use std::collections::HashMap;
 
 use glam::DVec2;
@@ -56,12 +57,12 @@ pub(super) const SHAPE_BUDGET_MIN: usize = 40;
 
 /// The smallest angle (radians) of the 3D triangle `p`.
 pub(super) fn smallest_angle(p: [glam::DVec3; 3]) -> f64 {
-    let mut m = std::f64::consts::PI;
-    for k in 0..3 {
-        let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-        m = m.min(a.cross(b).length().atan2(a.dot(b)));
-    }
-    m
+    // The smallest angle is the one opposite the shortest edge (law of sines): one `atan2`, not
+    // three (libm's `atan` is ~1.5% of a tessellation in WebAssembly).
+    let l2 = |k: usize| p[(k + 1) % 3].distance_squared(p[(k + 2) % 3]);
+    let k = if l2(0) <= l2(1) { if l2(0) <= l2(2) { 0 } else { 2 } } else if l2(1) <= l2(2) { 1 } else { 2 };
+    let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+    a.cross(b).length().atan2(a.dot(b))
 }
 
 fn circumcentre(a: DVec2, b: DVec2, c: DVec2) -> DVec2 {
@@ -130,7 +131,7 @@ impl Refiner<'_> {
         let l2 = [0, 1, 2].map(|k| p[k].distance_squared(p[(k + 1) % 3]));
         let k = (0..3).min_by(|&i, &j| l2[i].total_cmp(&l2[j])).unwrap_or(0);
         let (c2, a2, b2) = (l2[k], l2[(k + 1) % 3], l2[(k + 2) % 3]);
-        let longest2 = a2.max(b2);
+        let longest2 = fmath::max(a2, b2);
         let min_size = MIN_SIZE * self.target;
         // Tiny, or with an edge collapsed to a point (at a pole the angles mean nothing).
         if longest2 < min_size * min_size || c2.sqrt() <= 1e-9 * self.target {

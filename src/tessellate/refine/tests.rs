@@ -292,3 +292,26 @@ fn every_example_with_a_coarse_boundary_pre_pass() {
     }
     assert!(splits > 0);
 }
+
+#[test]
+fn smallest_angle_is_the_least_of_the_three() {
+    // Against the three angles from the law of cosines, on pseudo-random triangles (slivers and
+    // needles included: one coordinate scaled down).
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rnd = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for i in 0..2000 {
+        let squash = [1.0, 1e-3, 1e-6][i % 3];
+        let p = [0, 1, 2].map(|_| DVec3::new(rnd(), rnd() * squash, rnd()));
+        let angle = |k: usize| {
+            let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            (a.dot(b) / (a.length() * b.length())).clamp(-1.0, 1.0).acos()
+        };
+        let least = angle(0).min(angle(1)).min(angle(2));
+        assert!((smallest_angle(p) - least).abs() < 1e-6, "{p:?}: {} vs {least}", smallest_angle(p));
+    }
+}
