@@ -180,7 +180,6 @@ pub(crate) fn run_inner(
     r.cos_min_angle = min_angle.cos();
     r.run()?;
     r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
-    r.region.rebuild_bands();
     let (t, kept, max_dev, region, stats, sampler) = (r.t, r.kept, r.max_dev, r.region, r.stats, r.sampler);
     let p3 = r.p3;
     // Extract the mesh.

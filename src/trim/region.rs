@@ -102,6 +102,74 @@ impl Bands {
         Bands { y0: min.y, scale, start, segments }
     }
 
+    /// Updates the bands after point `k + 1` of `points` was inserted (segment `k` split in two),
+    /// as [`TrimRegion::insert_loop_point`] does; `min`, `max` are the loop's new bounding box.
+    /// Segments after `k` move up by one; the two halves are listed in every band they meet (the
+    /// first half may stay listed where the old segment was: a test of a segment that does not
+    /// reach a point's height never changes the result). A point beyond the old y-range changes
+    /// the band map: then the bands are rebuilt.
+    fn insert_point(&mut self, points: &[DVec2], k: usize, min: DVec2, max: DVec2) {
+        let n = points.len();
+        let count = self.start.len().saturating_sub(1);
+        if count == 0 || n < 3 || k + 1 >= n {
+            *self = Bands::new(points, min, max);
+            return;
+        }
+        let band = |y: f64| (((y - self.y0) * self.scale) as usize).min(count - 1);
+        let (a, m, b) = (points[k], points[k + 1], points[(k + 2) % n]);
+        let top = self.y0 + count as f64 / self.scale;
+        if !(m.y >= self.y0 && m.y <= top) {
+            *self = Bands::new(points, min, max);
+            return;
+        }
+        let span = |p: DVec2, q: DVec2| (band(fmath::min(p.y, q.y)), band(fmath::max(p.y, q.y)));
+        let (old, first, second) = (span(a, b), span(a, m), span(m, b));
+        let within = |s: (usize, usize), j: usize| s.0 <= j && j <= s.1;
+        let (k32, k1) = (k as u32, k as u32 + 1);
+        let mut start = Vec::with_capacity(count + 1);
+        let mut segments = Vec::with_capacity(self.segments.len() + (second.1 - second.0 + 1) + (first.1 - first.0 + 1));
+        start.push(0u32);
+        for j in 0..count {
+            let listed = &self.segments[self.start[j] as usize..self.start[j + 1] as usize];
+            segments.extend(listed.iter().map(|&e| if e > k32 { e + 1 } else { e }));
+            if within(first, j) && !within(old, j) {
+                segments.push(k32);
+            }
+            if within(second, j) {
+                segments.push(k1);
+            }
+            start.push(segments.len() as u32);
+        }
+        self.start = start;
+        self.segments = segments;
+    }
+
+    /// Checks the index against `points` (tests): every band lists, once each, every segment
+    /// whose y-range meets it, and only segments of the polyline.
+    #[cfg(test)]
+    pub(crate) fn check(&self, points: &[DVec2]) -> Result<(), String> {
+        let n = points.len();
+        let count = self.start.len() - 1;
+        let band = |y: f64| (((y - self.y0) * self.scale) as usize).min(count - 1);
+        for j in 0..count {
+            let listed = &self.segments[self.start[j] as usize..self.start[j + 1] as usize];
+            let mut seen = std::collections::HashSet::new();
+            for &e in listed {
+                if e as usize >= n || !seen.insert(e) {
+                    return Err(format!("band {j}: segment {e} out of range or listed twice"));
+                }
+            }
+            for i in 0..n {
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                let (lo, hi) = (band(a.y.min(b.y)), band(a.y.max(b.y)));
+                if lo <= j && j <= hi && !seen.contains(&(i as u32)) {
+                    return Err(format!("band {j} misses segment {i}"));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The segments to test for a point at height `y` (inside the loop's y-range), or `None`
     /// when the loop has no bands.
     fn at(&self, y: f64) -> Option<&[u32]> {
@@ -221,7 +289,7 @@ impl TrimRegion {
     /// boundary. Returns `false` (and changes nothing) when `a b` is not a segment of that loop.
     ///
     /// The caller guarantees that the new segments `a uv`, `uv b` cross no other loop, so depths
-    /// and meeting pairs stay right, and calls [`Self::rebuild_bands`] after its insertions.
+    /// and meeting pairs stay right. The loop's band index is updated in place.
     pub(crate) fn insert_loop_point(
         &mut self,
         lp: usize,
@@ -241,18 +309,9 @@ impl TrimRegion {
         l.positions.insert(k + 1, p3);
         l.min = l.min.min(uv);
         l.max = l.max.max(uv);
-        // The segment indices after `k` moved: until `rebuild_bands`, the loop's point tests
-        // scan every segment (right, only slower), so a run of splits builds the bands once.
-        l.bands = Bands::default();
-        true
-    }
-
-    /// Rebuilds the band index of every loop changed by [`Self::insert_loop_point`].
-    pub(crate) fn rebuild_bands(&mut self) {
-        for l in &mut self.loops {
-            if l.bands == Bands::default() {
-                l.bands = Bands::new(&l.points, l.min, l.max);
-            }
+        if l.bands != Bands::default() {
+            l.bands.insert_point(&l.points, k, l.min, l.max);
         }
+        true
     }
 }

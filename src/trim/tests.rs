@@ -191,10 +191,11 @@ fn banded_point_test_matches_the_plain_one() {
 }
 
 #[test]
-fn inserted_loop_points_keep_the_point_test_exact_and_rebuild_the_bands() {
+fn inserted_loop_points_keep_the_band_index_and_the_point_test_exact() {
     // A 40-gon hole (degree-1 loop: enough points for bands). Points pushed out of its edges are
-    // inserted as refinement's boundary splits do; before `rebuild_bands` the test scans every
-    // segment, after it the bands are those of a loop built with the new points.
+    // inserted as refinement's boundary splits do, the last one beyond the loop's y-range (the
+    // bands are rebuilt then); after each, the band index is checked and the point test agrees
+    // with the plain one.
     let n = 40;
     let poly: Vec<(f64, f64)> = (0..n)
         .map(|k| {
@@ -207,14 +208,19 @@ fn inserted_loop_points_keep_the_point_test_exact_and_rebuild_the_bands() {
     let before = r.loops()[0].points.len();
     assert!(before >= 16, "the loop has bands");
     let probes: Vec<DVec2> = (0..60).flat_map(|i| (0..60).map(move |j| p(i as f64 / 59.0, j as f64 / 59.0))).collect();
-    for k in [3usize, 17, 31] {
+    let top = r.loops()[0].max.y;
+    for k in [3usize, 17, 31, 0, 9, 42, usize::MAX] {
         let pts = &r.loops()[0].points;
+        let k = if k == usize::MAX { pts.len() - 1 } else { k }; // the closing segment
         let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
         let m = 0.5 * (a + b);
-        let out = m + (m - p(0.5, 0.5)).normalize() * 0.01;
+        let push = if k == 9 { 0.05 } else { 0.01 };
+        let out = m + (m - p(0.5, 0.5)).normalize() * push;
         let param = CurveParam { curve: 0, t: k as f64 + 0.5 };
         assert!(r.insert_loop_point(0, a, b, out, param, glam::DVec3::new(out.x, out.y, 0.0)));
         let l = &r.loops()[0];
+        assert_ne!(l.bands, region::Bands::default());
+        l.bands.check(&l.points).unwrap_or_else(|e| panic!("after inserting near segment {k}: {e}"));
         for &q in &probes {
             let plain = region::side_of(&l.points, q) != region::Side::Outside;
             assert_eq!(l.contains(q), plain, "after inserting near segment {k}, at {q:?}");
@@ -223,12 +229,10 @@ fn inserted_loop_points_keep_the_point_test_exact_and_rebuild_the_bands() {
     }
     // Not a segment of the loop: nothing changes.
     assert!(!r.insert_loop_point(0, p(0.0, 0.0), p(1.0, 1.0), p(0.5, 0.5), CurveParam { curve: 0, t: 0.0 }, glam::DVec3::ZERO));
-    r.rebuild_bands();
     let l = &r.loops()[0];
-    assert_eq!(l.points.len(), before + 3);
-    assert_eq!(l.bands, region::Bands::new(&l.points, l.min, l.max));
-    assert_ne!(l.bands, region::Bands::default());
-    for &q in &probes {
-        assert_eq!(l.contains(q), region::side_of(&l.points, q) != region::Side::Outside, "at {q:?}");
-    }
+    assert_eq!(l.points.len(), before + 7);
+    assert!(l.max.y > top, "one point went beyond the old y-range");
+    // A fresh index over the final points gives the same answers.
+    let fresh = region::Bands::new(&l.points, l.min, l.max);
+    fresh.check(&l.points).expect("fresh bands");
 }
