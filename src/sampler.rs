@@ -299,33 +299,17 @@ fn horner<T: Coef, const OU: usize, const OV: usize>(a: &[T], x: f64, y: f64) ->
 /// Value and partials in `x` and `y` (local parameters) of a cell's polynomial.
 #[inline(always)]
 fn horner_partials<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> (T, T, T) {
+    // Constant orders in the common arms, so the inlined loops unroll there.
     match (ou, ov) {
-        (4, 4) => horner_partials_n::<T, 4, 4>(a, x, y),
-        (3, 3) => horner_partials_n::<T, 3, 3>(a, x, y),
-        _ => horner_partials_any(a, ou, ov, x, y),
+        (4, 4) => horner_partials_in(a, 4, 4, x, y),
+        (3, 3) => horner_partials_in(a, 3, 3, x, y),
+        _ => horner_partials_in(a, ou, ov, x, y),
     }
 }
 
-/// [`horner_partials`] for orders known at compile time (the loops unrolled).
 #[inline(always)]
-fn horner_partials_n<T: Coef, const OU: usize, const OV: usize>(a: &[T], x: f64, y: f64) -> (T, T, T) {
-    let a = &a[..OU * OV];
-    let (mut s, mut sx, mut sy) = (T::default(), T::default(), T::default());
-    for j in (0..OV).rev() {
-        let row = &a[j * OU..j * OU + OU];
-        let (mut r, mut rx) = (T::default(), T::default());
-        for i in (0..OU).rev() {
-            rx = rx * x + r;
-            r = r * x + row[i];
-        }
-        sy = sy * y + s;
-        s = s * y + r;
-        sx = sx * y + rx;
-    }
-    (s, sx, sy)
-}
-
-fn horner_partials_any<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> (T, T, T) {
+fn horner_partials_in<T: Coef>(a: &[T], ou: usize, ov: usize, x: f64, y: f64) -> (T, T, T) {
+    let a = &a[..ou * ov];
     let (mut s, mut sx, mut sy) = (T::default(), T::default(), T::default());
     for j in (0..ov).rev() {
         let row = &a[j * ou..j * ou + ou];

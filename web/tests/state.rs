@@ -238,12 +238,18 @@ fn click(ctx: &egui::Context, app: &mut EditorApp, name: &str) {
     frame(ctx, app, vec![b(false)]);
 }
 
-#[test]
-fn headless_ui_shows_a_mesh_and_a_click_toggles_a_sense() {
+/// The editor with its default settings after two headless frames (laid out, meshed).
+fn ready_app() -> (egui::Context, EditorApp) {
     let ctx = egui::Context::default();
     let mut app = EditorApp::new(Settings::default());
     frame(&ctx, &mut app, vec![]);
     frame(&ctx, &mut app, vec![]);
+    (ctx, app)
+}
+
+#[test]
+fn headless_ui_shows_a_mesh_and_a_click_toggles_a_sense() {
+    let (ctx, mut app) = ready_app();
     let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
     assert_eq!(state["ready"], true);
     assert_eq!(state["valid"], true);
@@ -343,10 +349,7 @@ fn smallest_angle(app: &EditorApp) -> f64 {
 
 #[test]
 fn min_angle_setting_reaches_the_tessellator() {
-    let ctx = egui::Context::default();
-    let mut app = EditorApp::new(Settings::default());
-    frame(&ctx, &mut app, vec![]);
-    frame(&ctx, &mut app, vec![]);
+    let (ctx, mut app) = ready_app();
     assert!(app.rects.contains_key("min_angle_slider") && app.rects.contains_key("min_angle_default"));
     let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
     assert_eq!(state["minAngle"], nurbs_patch::TessellateOptions::DEFAULT_MIN_ANGLE);

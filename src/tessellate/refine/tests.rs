@@ -215,13 +215,8 @@ fn exact_metric_angle(patch: &Patch, uv: [DVec2; 3], target: f64) -> (f64, f64) 
     (smallest_angle([0, 1, 2].map(|k| map(uv[k] - uv[0]))), s1.min(s2) / s1.max(s2))
 }
 
-#[test]
-fn smallest_angle_bound_holds_where_promised() {
-    // On every example patch: a triangle below the bound is tiny (longest 3D edge under
-    // MIN_SIZE targets), has an edge collapsed to a point, is stretched the way the surface's
-    // curvature allows (well shaped in the exact error metric: a strip along a cylinder), or
-    // lies where that metric is strongly anisotropic (shape points are not taken there), unless
-    // the shape budget ran out. And the bound costs few triangles.
+/// The file names of the bundled example patches, sorted.
+fn example_names() -> Vec<String> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -229,6 +224,17 @@ fn smallest_angle_bound_holds_where_promised() {
         .filter(|n| n.ends_with(".json"))
         .collect();
     names.sort();
+    names
+}
+
+#[test]
+fn smallest_angle_bound_holds_where_promised() {
+    // On every example patch: a triangle below the bound is tiny (longest 3D edge under
+    // MIN_SIZE targets), has an edge collapsed to a point, is stretched the way the surface's
+    // curvature allows (well shaped in the exact error metric: a strip along a cylinder), or
+    // lies where that metric is strongly anisotropic (shape points are not taken there), unless
+    // the shape budget ran out. And the bound costs few triangles.
+    let names = example_names();
     let bound = TessellateOptions::DEFAULT_MIN_ANGLE.to_radians();
     let (mut below, mut below_off, mut promised) = (0, 0, 0);
     for name in &names {
@@ -279,13 +285,7 @@ fn every_example_with_a_coarse_boundary_pre_pass() {
     // Loops crossing each other and the range sides, islands, creases...: with the boundary
     // flattened 10x coarser than the target, refinement still gives a clean mesh within the
     // tolerance, boundary vertices on their curves (or where loops cross), no centroid removed.
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/patches");
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| n.ends_with(".json"))
-        .collect();
-    names.sort();
+    let names = example_names();
     let mut splits = 0;
     for name in &names {
         splits += coarse_with(&example(name), 10.0, true).2.splits;
