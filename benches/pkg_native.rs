@@ -38,21 +38,29 @@ fn main() {
     ] {
         let patch = Patch::from_json(&read(file)).expect("valid workload");
         let s = patch.surface();
-        let (best, median, runs) = time(
-            || {
-                // As the WASM binding does: fresh output buffers per call.
-                let mut pts = vec![0.0; 3 * n * n];
-                let mut nrm = if normals { vec![0.0; 3 * n * n] } else { Vec::new() };
-                s.evaluate_grid_flat(&grid, &grid, &mut pts, normals.then_some(&mut nrm[..])).expect("in range");
-                std::hint::black_box((&pts, &nrm));
-            },
-            seconds,
-        );
-        println!(
-            "{{\"bench\":\"{name}\",\"points\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs},\"mpoints_per_s\":{}}}",
-            n * n,
-            (n * n) as f64 / median / 1e3
-        );
+        // Twice: into the same buffers every call (as `benches/evaluate.rs`, and as the package
+        // with `{target}`), then into fresh buffers per call (as the package without one).
+        let mut pts = vec![0.0; 3 * n * n];
+        let mut nrm = if normals { vec![0.0; 3 * n * n] } else { Vec::new() };
+        for fresh in [false, true] {
+            let (best, median, runs) = time(
+                || {
+                    if fresh {
+                        pts = vec![0.0; 3 * n * n];
+                        nrm = if normals { vec![0.0; 3 * n * n] } else { Vec::new() };
+                    }
+                    s.evaluate_grid_flat(&grid, &grid, &mut pts, normals.then_some(&mut nrm[..])).expect("in range");
+                    std::hint::black_box((&pts, &nrm));
+                },
+                seconds,
+            );
+            println!(
+                "{{\"bench\":\"{name}{}\",\"points\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs},\"mpoints_per_s\":{}}}",
+                if fresh { "-fresh" } else { "" },
+                n * n,
+                (n * n) as f64 / median / 1e3
+            );
+        }
     }
     let patch = Patch::from_json(&read("w3.json")).expect("valid W3");
     let tolerance: f64 = read("w3.tolerance").trim().parse().expect("tolerance");

@@ -115,6 +115,13 @@ export interface Grid {
 export interface GridOptions {
   /** Also compute unit normals (default true). */
   normals?: boolean;
+  /**
+   * Arrays to fill instead of allocating new ones (e.g. the previous result, for a grid
+   * evaluated again and again): each a `Float64Array` of at least `3 * us.length * vs.length`
+   * values, of which the first that many are written; `normals` is needed only when normals are
+   * on. The result holds these same arrays. They may share a buffer but must not overlap.
+   */
+  target?: { points: Float64Array; normals?: Float64Array };
 }
 
 export interface TessellateOptions {
@@ -195,7 +202,9 @@ export class NurbsPatch {
   /**
    * Points and normals on the grid `us × vs`: point `j * us.length + i` is at `(us[i], vs[j])`.
    * @throws {NurbsPatchError} naming `us` or `vs` (with the index) for a value outside the
-   * active range, or a grid of more than 4194304 points; naming an unknown or bad option.
+   * active range, or a grid of more than 4194304 points; naming an unknown or bad option;
+   * naming `target`, `target.points` or `target.normals` for a target that is not a
+   * `Float64Array` of the needed length, or whose arrays overlap.
    */
   evaluateGrid(us: NumberArray, vs: NumberArray, options?: GridOptions): Grid;
   /**

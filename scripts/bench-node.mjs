@@ -1,5 +1,6 @@
 // Node benchmark of the npm package (WASM): module init, evaluation on a 1000x1000 grid
-// (8x8 bicubic, clamped non-uniform; positions, rational positions, positions + normals) and
+// (8x8 bicubic, clamped non-uniform; positions, rational positions, positions + normals; into
+// the same target arrays each call, and into fresh ones: the names ending in -fresh) and
 // tessellation of W3. Prints one JSON line per figure. Usage: node scripts/bench-node.mjs <workdir>
 // Environment: BENCH_SECONDS (timed seconds per workload, default 2), BENCH_INIT=0 skips init.
 import { execFileSync } from 'node:child_process';
@@ -55,8 +56,13 @@ for (const [name, json, normals] of [
   ['eval-grid-positions-normals', bicubic8x8(), true],
 ]) {
   const p = NurbsPatch.fromJSON(json);
-  const t = time(() => p.evaluateGrid(grid, grid, { normals }));
-  console.log(JSON.stringify({ bench: name, points: N * N, ...t, mpoints_per_s: (N * N) / t.median_ms / 1e3 }));
+  // Into the same arrays every call (`{target}`, as the native bench's reused buffers), then
+  // into fresh arrays per call.
+  const target = p.evaluateGrid(grid, grid, { normals });
+  for (const [suffix, options] of [['', { normals, target }], ['-fresh', { normals }]]) {
+    const t = time(() => p.evaluateGrid(grid, grid, options));
+    console.log(JSON.stringify({ bench: name + suffix, points: N * N, ...t, mpoints_per_s: (N * N) / t.median_ms / 1e3 }));
+  }
   p.free();
 }
 

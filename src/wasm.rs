@@ -9,6 +9,7 @@ mod from_js;
 
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 use crate::error::{Report, ValidationError, Warning};
 use crate::diagram::{DiagramError, DiagramOptions};
@@ -240,11 +241,18 @@ impl NurbsPatch {
 
     /// Points and normals on the grid `us × vs` (u fastest: point `j * us.length + i` is at
     /// `(us[i], vs[j])`), as `{points, normals}` Float64Arrays of 3 values per point;
-    /// `options.normals = false` leaves the normals out.
+    /// `options.normals = false` leaves the normals out. `options.target = {points, normals?}`
+    /// fills the caller's Float64Arrays (at least 3 values per point; the first `3 * n` are
+    /// written) instead of allocating new ones, and returns them.
     #[wasm_bindgen(js_name = evaluateGrid)]
     pub fn evaluate_grid(&self, us: &JsValue, vs: &JsValue, options: &JsValue) -> Result<JsValue, JsValue> {
         let mut with_normals = true;
-        for (key, val) in option_entries(options, &["normals"])? {
+        let mut target = JsValue::UNDEFINED;
+        for (key, val) in option_entries(options, &["normals", "target"])? {
+            if key == "target" {
+                target = val;
+                continue;
+            }
             with_normals = val.as_bool().ok_or_else(|| {
                 simple_error(Some(&key), "WrongType", &format!("{key}: expected a boolean, got {}", type_phrase(&val)))
             })?;
@@ -284,8 +292,12 @@ impl NurbsPatch {
         let grid = crate::SurfaceGrid::new(s, &us, &vs).map_err(|e| crate_error(&crate::Error::Eval(e)))?;
         let row = 3 * us.len();
         let rows = (GRID_BLOCK_VALUES / row.max(1)).clamp(1, vs.len().max(1));
-        let out_points = Float64Array::new_with_length((3 * n) as u32);
-        let out_normals = with_normals.then(|| Float64Array::new_with_length((3 * n) as u32));
+        let (out_points, out_normals) = if target.is_undefined() || target.is_null() {
+            let fresh = || Float64Array::new_with_length((3 * n) as u32).unchecked_into::<GridOut>();
+            (fresh(), with_normals.then(fresh))
+        } else {
+            grid_target(&target, 3 * n, with_normals)?
+        };
         let mut points = vec![0.0; row * rows];
         let mut normals = if with_normals { vec![0.0; row * rows] } else { Vec::new() };
         for j0 in (0..vs.len()).step_by(rows) {
@@ -294,9 +306,9 @@ impl NurbsPatch {
             let nrm = if with_normals { Some(&mut normals[..m]) } else { None };
             grid.rows_flat(j0..j1, &mut points[..m], nrm).map_err(|e| crate_error(&crate::Error::Eval(e)))?;
             let at = (j0 * row) as u32;
-            out_points.subarray(at, at + m as u32).copy_from(&points[..m]);
+            out_points.copy_block(&points[..m], at)?;
             if let Some(out) = &out_normals {
-                out.subarray(at, at + m as u32).copy_from(&normals[..m]);
+                out.copy_block(&normals[..m], at)?;
             }
         }
         let o: JsValue = Object::new().into();
@@ -312,6 +324,93 @@ impl NurbsPatch {
 fn invalid_args(errors: &[ValidationError]) -> JsValue {
     let msg = errors.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n");
     js_error(&msg, errors_array(errors), Array::new())
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// A `Float64Array` written by [`NurbsPatch::evaluate_grid`].
+    #[wasm_bindgen(js_name = Float64Array)]
+    type GridOut;
+    /// `Float64Array.prototype.set`, looked up once when the module loads (`final`), never on
+    /// the array, whose own properties a caller's target may redefine.
+    #[wasm_bindgen(method, final, catch, js_name = set)]
+    fn set_at(this: &GridOut, src: &Float64Array, offset: u32) -> Result<(), JsValue>;
+    /// `Reflect.get(target, key, receiver)`: `target`'s getter for `key` run on `receiver`.
+    #[wasm_bindgen(catch, js_namespace = Reflect, js_name = get)]
+    fn get_with_receiver(target: &JsValue, key: &JsValue, receiver: &JsValue) -> Result<JsValue, JsValue>;
+}
+
+impl GridOut {
+    /// Copies `block` into this array from index `at`.
+    fn copy_block(&self, block: &[f64], at: u32) -> Result<(), JsValue> {
+        // A view of `block` in this module's memory (read at once by `set`; the memory's buffer
+        // is asked for each time, as growing the memory replaces it).
+        let memory = Reflect::get(&wasm_bindgen::memory(), &"buffer".into()).unwrap_or(JsValue::UNDEFINED);
+        let view = Float64Array::new_with_byte_offset_and_length(&memory, block.as_ptr() as u32, block.len() as u32);
+        self.set_at(&view, at)
+            .map_err(|_| simple_error(Some("target"), "WrongType", "target: writing into the target array threw"))
+    }
+}
+
+/// The caller's output arrays for `evaluateGrid`: `target.points` (and `target.normals` when
+/// `normals`), each a real `Float64Array` of at least `len` values, not a view of this module's
+/// memory, and not overlapping each other. An array's kind, length and buffer are read with
+/// `%TypedArray%.prototype`'s getters, which see its internal slots, not properties it may fake.
+fn grid_target(target: &JsValue, len: usize, normals: bool) -> Result<(GridOut, Option<GridOut>), JsValue> {
+    if !target.is_object() {
+        return Err(simple_error(
+            Some("target"),
+            "WrongType",
+            &format!("target: expected an object {{points, normals}} of Float64Arrays, got {}", type_phrase(target)),
+        ));
+    }
+    let typed_proto = Object::get_prototype_of(&Object::get_prototype_of(&Float64Array::new_with_length(0)));
+    let slot = |v: &JsValue, key: &JsValue| get_with_receiver(&typed_proto, key, v).ok();
+    let memory = Reflect::get(&wasm_bindgen::memory(), &"buffer".into()).unwrap_or(JsValue::UNDEFINED);
+    let mut taken: Vec<(JsValue, f64, f64)> = Vec::new();
+    let mut one = |key: &str| -> Result<GridOut, JsValue> {
+        let name = format!("target.{key}");
+        let v = Reflect::get(target, &key.into()).map_err(|_| {
+            simple_error(Some(&name), "WrongType", &format!("{name}: reading the property threw"))
+        })?;
+        let tag = slot(&v, &js_sys::Symbol::to_string_tag().into()).and_then(|t| t.as_string());
+        let wrong = |what: String| {
+            simple_error(
+                Some(&name),
+                "WrongType",
+                &format!("{name}: expected a Float64Array of at least {len} values, got {what}"),
+            )
+        };
+        if tag.as_deref() != Some("Float64Array") {
+            return Err(wrong(type_phrase(&v)));
+        }
+        let num = |key: &str| slot(&v, &key.into()).and_then(|x| x.as_f64()).unwrap_or(0.0);
+        let (length, offset) = (num("length"), num("byteOffset"));
+        if length < len as f64 {
+            return Err(wrong(format!("a Float64Array of {length} values")));
+        }
+        let buffer = slot(&v, &"buffer".into()).unwrap_or(JsValue::UNDEFINED);
+        if Object::is(&buffer, &memory) {
+            return Err(simple_error(
+                Some(&name),
+                "WrongType",
+                &format!("{name}: a view of this module's own memory cannot be a target"),
+            ));
+        }
+        let (start, end) = (offset, offset + 8.0 * len as f64);
+        if taken.iter().any(|(b, s, e)| Object::is(b, &buffer) && start < *e && *s < end) {
+            return Err(simple_error(
+                Some(&name),
+                "WrongType",
+                &format!("{name}: overlaps target.points (the two results need separate memory)"),
+            ));
+        }
+        taken.push((buffer, start, end));
+        Ok(v.unchecked_into())
+    };
+    let points = one("points")?;
+    let normals = if normals { Some(one("normals")?) } else { None };
+    Ok((points, normals))
 }
 
 /// Largest `maxTriangles` accepted from JavaScript: the module's memory is at most 4 GiB, and a

@@ -120,6 +120,31 @@ fn binding_tessellates_the_plane_exactly() {
     assert!(get(&err, "message").as_string().unwrap().contains("tolerance"));
 }
 
+#[wasm_bindgen_test]
+fn binding_grid_target_in_module_memory_is_refused() {
+    let patch = NurbsPatch::from_json(&bilinear_object()).unwrap();
+    let us: JsValue = Float64Array::from(&[0.0, 0.5, 1.0][..]).into();
+    let memory = get(&wasm_bindgen::memory(), "buffer");
+    // A view of the module's own memory (where its heap is) must never be written to.
+    let inside = Float64Array::new_with_byte_offset_and_length(&memory, 8, 27);
+    let target: JsValue = Object::new().into();
+    set(&target, "points", inside);
+    set(&target, "normals", Float64Array::new_with_length(27));
+    let opts: JsValue = Object::new().into();
+    set(&opts, "target", target.clone());
+    let err = patch.evaluate_grid(&us, &us, &opts).err().expect("a view of module memory is refused");
+    let msg = get(&err, "message").as_string().unwrap();
+    assert!(msg.contains("target.points") && msg.contains("own memory"), "{msg}");
+    // A JS-owned target works, and the z = x y plane is exact in it.
+    let points = Float64Array::new_with_length(27);
+    set(&target, "points", points.clone());
+    let out = patch.evaluate_grid(&us, &us, &opts).unwrap();
+    assert!(Object::is(&get(&out, "points"), &points));
+    for p in points.to_vec().chunks(3) {
+        assert_eq!(p[2], p[0] * p[1]);
+    }
+}
+
 /// Clamped knots of order `k` for `n` control points, uneven interior spacing.
 fn clamped_knots(n: usize, k: usize) -> Vec<f64> {
     let inner = n - k;

@@ -80,6 +80,8 @@ check(grid.points instanceof Float64Array && grid.points.length === 3 * 3 * 2, '
 check(grid.normals instanceof Float64Array && grid.normals.length === grid.points.length, 'grid normals');
 const noNormals: Grid = patch.evaluateGrid([0.25], [0.75], { normals: false });
 check(noNormals.normals === undefined && noNormals.points.length === 3, 'grid without normals');
+const again: Grid = patch.evaluateGrid(us, [0, 1], { target: grid });
+check(again.points === grid.points && again.normals === grid.normals, 'grid into a target');
 
 // tessellate with options
 const options: TessellateOptions = { tolerance: 1e-3, maxEdge: 0.5, maxTriangles: 10000 };
@@ -138,6 +140,8 @@ function rejected(p: NurbsPatch): void {
   p.trimDiagramPng({ mesh: 1 });
   // @ts-expect-error: the grid result has no `normal` (it is `normals`).
   p.evaluateGrid([0], [0]).normal;
+  // @ts-expect-error: a target holds Float64Arrays.
+  p.evaluateGrid([0], [0], { target: { points: new Float32Array(3) } });
   // @ts-expect-error: counts are numbers, not strings.
   const q: PatchAttributes = { ...plane, nu: '2' };
   // @ts-expect-error: the getters are read-only.
