@@ -122,16 +122,27 @@ fn normals_pairs<const R: bool, S: Sink3 + ?Sized>(
         let per_point = pairs.chunks_exact(per_pair).zip(h2.chunks_exact(2).zip(dg.chunks_exact_mut(2)));
         for (j, (pair, (h2, dg))) in per_point.enumerate() {
             let (mut a, mut au, mut av) = ([zero; 4], [zero; 4], [zero; 4]);
-            for (bd, s) in pair.chunks_exact(4).zip(&sp) {
-                let Some((b, d)) = bd.first_chunk::<2>().zip(bd.last_chunk::<2>()) else {
-                    continue;
-                };
-                let (b, d) = (load(b), load(d));
-                for c in 0..w {
-                    a[c] = f64x2_add(a[c], f64x2_mul(b, s[c]));
-                    au[c] = f64x2_add(au[c], f64x2_mul(d, s[c]));
-                    av[c] = f64x2_add(av[c], f64x2_mul(b, s[4 + c]));
-                }
+            // Term k adds basis function k's share; written out up to MAX_ORDER terms with an
+            // exit after the last (a loop costs V8 a stack check per term, and LLVM unrolls it
+            // like this only at opt-level 3, which is over the size budget).
+            'terms: {
+                for_k!(@ MAX_ORDER, k, {
+                    if k >= order {
+                        break 'terms;
+                    }
+                    let (Some(bd), Some(s)) = (pair.get(4 * k..4 * k + 4), sp.get(k)) else {
+                        break 'terms;
+                    };
+                    let Some((b, d)) = bd.first_chunk::<2>().zip(bd.last_chunk::<2>()) else {
+                        break 'terms;
+                    };
+                    let (b, d) = (load(b), load(d));
+                    for c in 0..w {
+                        a[c] = f64x2_add(a[c], f64x2_mul(b, s[c]));
+                        au[c] = f64x2_add(au[c], f64x2_mul(d, s[c]));
+                        av[c] = f64x2_add(av[c], f64x2_mul(b, s[4 + c]));
+                    }
+                }, 0 1 2 3 4 5 6 7);
             }
             let (s, c) = finish2::<R>(&a, &au, &av);
             let sq = |v: v128| f64x2_mul(v, v);
