@@ -36,6 +36,7 @@ pub mod limits;
 pub mod mesh;
 pub mod model;
 pub(crate) mod sampler;
+pub(crate) mod sort;
 pub mod surface;
 pub mod tessellate;
 pub mod trim;

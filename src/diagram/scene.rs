@@ -395,6 +395,6 @@ impl Scene {
     }
     /// Sorts the items by layer, keeping their order within a layer.
     pub fn sort_layers(&mut self) {
-        self.items.sort_by_key(|i| i.layer);
+        crate::sort::by_key(&mut self.items, crate::sort::Dir::Ascending, |i| f64::from(i.layer as u8));
     }
 }

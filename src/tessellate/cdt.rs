@@ -231,7 +231,7 @@ impl CdtInput {
                 2 => -p.x,
                 _ => -p.y,
             };
-            pts.sort_by(|a, b| key(a).total_cmp(&key(b)));
+            crate::sort::by_key(&mut pts, crate::sort::Dir::Ascending, key);
             pts.dedup();
             // The side's last point is the next side's first corner.
             chain.extend(pts.iter().take(pts.len().saturating_sub(1)));

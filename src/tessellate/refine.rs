@@ -434,7 +434,7 @@ impl<'a> Refiner<'a> {
             if bad.is_empty() {
                 break;
             }
-            bad.sort_by(|a, b| b.0.total_cmp(&a.0));
+            crate::sort::by_key(&mut bad, crate::sort::Dir::Descending, |b| b.0);
             accepted.clear();
             next_bad.clear();
             for &(prio, tri, ins) in &bad {

@@ -232,7 +232,11 @@ pub(crate) fn flatten_segment(
             .map(|&k| (k - s0) / (s1 - s0))
             .filter(|&t| t > 1e-12 && t < 1.0 - 1e-12)
             .collect();
-        ts.sort_by(f64::total_cmp);
+        // Knots do not decrease and `t` is monotone in the knot (IEEE subtraction and division
+        // are), so the values are already in order, reversed when the segment runs backwards.
+        if s1 < s0 {
+            ts.reverse();
+        }
         ts.dedup();
         breaks.extend(ts);
     }

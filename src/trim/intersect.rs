@@ -76,7 +76,7 @@ pub(crate) fn find_crossings(loops: &[&[DVec2]]) -> Crossings {
             segs.push(Seg { lp, i, n, a, b, lo: a.min(b), hi: a.max(b) });
         }
     }
-    segs.sort_by(|s, t| s.lo.x.total_cmp(&t.lo.x));
+    crate::sort::by_key(&mut segs, crate::sort::Dir::Ascending, |s| s.lo.x);
     let mut out = Crossings::default();
     let mut self_done = vec![false; loops.len()];
     let mut pair_seen = std::collections::HashSet::new();
@@ -124,7 +124,7 @@ pub(crate) fn find_crossings(loops: &[&[DVec2]]) -> Crossings {
         }
         active.push(k);
     }
-    out.self_crossing.sort_by_key(|x| x.0);
+    crate::sort::by_key(&mut out.self_crossing, crate::sort::Dir::Ascending, |x| x.0 as f64);
     out.pairs.sort_unstable();
     out
 }
