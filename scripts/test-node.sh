@@ -11,7 +11,7 @@ bash scripts/build-pkg.sh
 
 # The size budget of the issue: .wasm <= 300 KB gzipped (300 000 bytes, gzip -9). If it fails,
 # the cheapest way back is Cargo.toml's [profile.wasm-release.package.nurbs-patch] opt-level
-# ("s" instead of 2: about -12 KB, tessellation ~1.7x slower in Node).
+# (2 instead of 3: about -10 KB, tessellation ~5% slower in Node; "s": -20 KB, ~1.7x slower).
 GZ=$(gzip -9 -c pkg/dist/nurbs_patch_bg.wasm | wc -c)
 if [ "$GZ" -gt 300000 ]; then
   echo "FAIL: pkg/dist/nurbs_patch_bg.wasm is $GZ bytes gzipped, over the 300 KB budget" >&2
