@@ -72,4 +72,15 @@ fn main() {
         mesh.indices.len() / 3,
         mesh.max_deviation
     );
+    // The triangulation issue's W3 file at the default tolerance, as benches/tessellate.rs.
+    let patch = Patch::from_json(&read("w3-example.json")).expect("valid W3 example");
+    let opts = TessellateOptions::DEFAULT;
+    let mesh = tessellate(&patch, &opts).expect("W3 tessellates");
+    let (best, median, runs) = time(|| drop(std::hint::black_box(tessellate(&patch, &opts))), seconds);
+    println!(
+        "{{\"bench\":\"tessellate-w3-example\",\"tolerance\":{},\"triangles\":{},\"max_deviation\":{},\"best_ms\":{best},\"median_ms\":{median},\"runs\":{runs}}}",
+        mesh.tolerance,
+        mesh.indices.len() / 3,
+        mesh.max_deviation
+    );
 }

@@ -5,7 +5,8 @@
 // Environment: BENCH_SECONDS (timed seconds per workload, default 2), BENCH_INIT=0 skips init.
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
-import { bicubic8x8, w3, w3Tolerance, writeWorkloads } from './bench-workloads.mjs';
+import { readFileSync } from 'node:fs';
+import { bicubic8x8, w3, W3_EXAMPLE, w3Tolerance, writeWorkloads } from './bench-workloads.mjs';
 
 const entry = new URL('../pkg/node.js', import.meta.url);
 const dir = process.argv[2];
@@ -71,3 +72,10 @@ const tolerance = w3Tolerance();
 const mesh = p.tessellate({ tolerance });
 const t = time(() => p.tessellate({ tolerance }));
 console.log(JSON.stringify({ bench: 'tessellate-w3', tolerance, triangles: mesh.indices.length / 3, max_deviation: mesh.maxDeviation, ...t }));
+p.free();
+
+// The triangulation issue's W3 file at the default tolerance, as benches/tessellate.rs.
+const q = NurbsPatch.fromJSON(readFileSync(W3_EXAMPLE, 'utf8'));
+const qm = q.tessellate();
+const tq = time(() => q.tessellate());
+console.log(JSON.stringify({ bench: 'tessellate-w3-example', tolerance: qm.tolerance, triangles: qm.indices.length / 3, max_deviation: qm.maxDeviation, ...tq }));

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Node benchmark of the npm package next to the same workloads natively (benches/pkg_native.rs):
-# init time, 1000x1000 grid evaluation of an 8x8 bicubic (positions, rational, + normals), W3
-# tessellation. Prints both sets of figures and the WASM / native ratios of the medians and of the
-# best runs.
+# init time, 1000x1000 grid evaluation of an 8x8 bicubic (positions, rational, + normals; into a
+# target and into fresh arrays), W3 tessellation (a bumpier variant, and the examples/ file as
+# benches/tessellate.rs runs it). Prints both sets of figures and the WASM / native ratios of the
+# medians and of the best runs.
 #
 # The machine is shared, and its load changes within seconds: the two sides run in alternating
 # rounds (ROUNDS, default 3; BENCH_SECONDS timed seconds per workload and round, default 1), so

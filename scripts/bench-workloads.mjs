@@ -1,6 +1,6 @@
 // The benchmark workloads shared by scripts/bench-node.mjs (WASM through the npm package) and
 // benches/pkg_native.rs (the same core natively), written as JSON files in the attribute form.
-import { writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
 const interior = (ks) => [0, 0, 0, 0, ...ks, 1, 1, 1, 1];
@@ -67,4 +67,10 @@ export function writeWorkloads(dir) {
   writeFileSync(join(dir, 'bicubic8x8-rational.json'), JSON.stringify(bicubic8x8({ rational: true })));
   writeFileSync(join(dir, 'w3.json'), JSON.stringify(w3()));
   writeFileSync(join(dir, 'w3.tolerance'), String(w3Tolerance()));
+  writeFileSync(join(dir, 'w3-example.json'), readFileSync(W3_EXAMPLE, 'utf8'));
 }
+
+/** The triangulation issue's W3 exactly as `benches/tessellate.rs` runs it (at the default
+ * tolerance, 1e-3 of the control box diagonal; 425 triangles): `w3()` above is a bumpier
+ * variant of it (1427 triangles at its tolerance). */
+export const W3_EXAMPLE = new URL('../examples/patches/w3-trimmed-8x8.json', import.meta.url);
