@@ -7,7 +7,6 @@
 //! [`f64::total_cmp`] order). Natively, where size does not matter, it is that stable sort
 //! (`sort_by`, without the extra key array: ~2% of a tessellation's instructions).
 
-
 /// Which way [`by_key`] sorts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Dir {

@@ -123,8 +123,8 @@ fn normals_pairs<const R: bool, S: Sink3 + ?Sized>(
         for (j, (pair, (h2, dg))) in per_point.enumerate() {
             let (mut a, mut au, mut av) = ([zero; 4], [zero; 4], [zero; 4]);
             // Term k adds basis function k's share; written out up to MAX_ORDER terms with an
-            // exit after the last (a loop costs V8 a stack check per term, and LLVM unrolls it
-            // like this only at opt-level 3, which is over the size budget).
+            // exit after the last (a loop costs V8 a stack check per term; LLVM unrolls it like
+            // this at opt-level 3 but not at 2, so the kernel does not depend on the level).
             'terms: {
                 for_k!(@ MAX_ORDER, k, {
                     if k >= order {
