@@ -7,6 +7,9 @@ Subcommands (run from anywhere with the venv's python; see README.md beside this
             (+ meta.json per model) and the scenes (target/corpus/scenes/MODEL.{nsi,json})
   run       mesh every face with our CLI and with OCCT (tuned to stay within T) at T = 1e-3 and
             1e-4 of the face's control box diagonal; measure both; write target/corpus/results.json
+            (OCCT's figures carry tune()'s status: within_T, floor_above_T, not_within_T,
+            no_triangulation; an OCCT exception on a face is recorded as status "exception" with
+            its message, and the run goes on)
   solids    whole models at 1e-3 / 1e-4 of the model's size (bounding box diagonal): OCCT on the
             solid (tuned to T) and our per-patch meshes of the scene concatenated (no weld yet),
             both through scene_check.py; writes target/corpus/solids.json
@@ -169,7 +172,10 @@ def run_face(model, k, meta_face, binary, factor, occt_face, runs, previous=None
         row["ours"].pop("dense_worst_uv", None)
         _occt_figures(row["ours"], occt_w3.build_surface(patch), mesh, T, with_normals=True)
     if occt_face is not None:
-        row["occt"] = _occt_side(occt_face, patch, meta_face, T, runs, (previous or {}).get("occt"))
+        try:
+            row["occt"] = _occt_side(occt_face, patch, meta_face, T, runs, (previous or {}).get("occt"))
+        except Exception as e:  # an OCCT exception (Standard_Failure) on this face: recorded, the run goes on
+            row["occt"] = {"status": "exception", "error": f"{type(e).__name__}: {e}", "within_T": False}
     row["lower_bound"] = (previous or {}).get("lower_bound") or lower_bound.estimate(patch, T)
     return row
 
@@ -196,11 +202,17 @@ def cmd_run(a):
                 occt_face = faces[mf["index"]] if faces is not None else None
                 rows.append(run_face(name, mf["index"], mf, binary, factor, occt_face, a.runs,
                                      previous.get((name, mf["index"], factor))))
-                o = rows[-1]["ours"]
+                o, c = rows[-1]["ours"], rows[-1].get("occt") or {}
                 if a.verbose:
                     print(json.dumps(rows[-1]), flush=True)
                 elif o.get("exit"):
                     print(f"  {name} f{mf['index']:02d} at {factor:g}: exit {o['exit']}: {o['error']}", flush=True)
+                if not a.verbose and c.get("status", "within_T") != "within_T":
+                    print(f"  {name} f{mf['index']:02d} at {factor:g}: OCCT {c['status']}"
+                          + (f": {c['error']}" if c.get("error") else
+                             f" (dense {c.get('dense_deviation_over_T', float('nan')):.2f} T at deflection "
+                             f"{c['deflection_over_T']:.3g} T, OCCT's floor {c['deflection_floor_over_T']:.3g} T)"),
+                          flush=True)
         print(f"{name}: {len(meta['faces'])} faces ({time.time() - t:.1f} s)", flush=True)
         dump(rows, path)
     return 0

@@ -9,7 +9,8 @@ with BRepMesh_IncrementalMesh at an absolute linear deflection (default T = 1e-3
 points' bounding-box diagonal, our default_tolerance) and the angular deflection given, times the
 meshing (median over fresh runs, BRepTools.Clean_s between them), and writes the triangulation in
 our mesh JSON format: {"positions", "normals", "uvs", "indices"}, flat arrays, uvs in the patch's
-own parameter units, triangles counter-clockwise in (u, v).
+own parameter units, triangles counter-clockwise in (u, v). An untrimmed patch (no trim loops)
+becomes the face over the surface's whole range.
 
 Usage: occt_w3.py PATCH.json -o OUT.json [--angular 0.5] [--deflection T] [--runs 41]
 Prints one line of figures (JSON) on stdout.
@@ -165,6 +166,14 @@ def build_face(patch):
     surface = build_surface(patch)
     loops = trim_curves(patch)
     senses = patch.get("trimcurves.sense", [])
+    if not loops:  # untrimmed: the face over the surface's whole range (its natural boundary)
+        from OCP.Precision import Precision
+
+        mf = BRepBuilderAPI_MakeFace(surface, Precision.Confusion_s())
+        if not mf.IsDone():
+            sys.exit(f"occt_w3.py: BRepBuilderAPI_MakeFace failed (error {mf.Error()})")
+        face = mf.Face()
+        return surface, face, BRepCheck_Analyzer(face).IsValid()
     wires = []
     for curves, sense in zip(loops, senses):
         mw = BRepBuilderAPI_MakeWire()

@@ -32,15 +32,15 @@ def occt_solid(shape, T, sizes, runs):
 
     def worst(grid):
         meshes = [mesher_occt.face_mesh(f) for f in faces]
-        return max(check_mesh.dense_deviation(e.evaluate, *check_mesh.mesh_arrays(m), grid, size=z)[0]
-                   for e, m, z in zip(evals, meshes, sizes) if m and m["indices"])
+        return max((check_mesh.dense_deviation(e.evaluate, *check_mesh.mesh_arrays(m), grid, size=z)[0]
+                    for e, m, z in zip(evals, meshes, sizes) if m and m["indices"]), default=float("inf"))
 
-    d, k, dev = mesher_occt.tune(shape, T, worst)
-    meshes, times = mesher_occt.solid_meshes(shape, d, runs)
+    r = mesher_occt.tune(shape, T, worst)
+    meshes, times = mesher_occt.solid_meshes(shape, r["d"], runs)
     flip = {i for i, f in enumerate(faces) if is_reversed(f)}
     _, I, _ = scene_check.merge([m for m in meshes if m], flip)
-    return {"deflection_over_T": d / T, "rounds": k, "worst_face_over_T": dev / T, **times,
-            **scene_check.edge_report(I)}
+    return {"deflection_over_T": r["d"] / T, "rounds": r["rounds"], "worst_face_over_T": r["dev"] / T,
+            "status": r["status"], "deflection_floor_over_T": r["floor"] / T, **times, **scene_check.edge_report(I)}
 
 
 def ours_per_face(scene, reversed_idx, binary, T, runs):
@@ -110,7 +110,11 @@ def run_model(name, factors, out_dir, runs):
            "stitching": scene_check.stitch_report(scene["patches"], reversed_names), "at": []}
     for factor in factors:
         T = factor * meta["size"]
-        row["at"].append({"factor": factor, "T": T, "occt": occt_solid(shape, T, [f["size"] for f in meta["faces"]], runs),
+        try:
+            occt = occt_solid(shape, T, [f["size"] for f in meta["faces"]], runs)
+        except Exception as e:  # an OCCT exception (Standard_Failure) is recorded, the run goes on
+            occt = {"status": "exception", "error": f"{type(e).__name__}: {e}"}
+        row["at"].append({"factor": factor, "T": T, "occt": occt,
                           "ours_per_face": ours_per_face(scene, reversed_idx, binary, T, runs),
                           "ours_scene": ours_scene(os.path.join(out_dir, "scenes", name + ".json"), binary, T, runs)})
     return row

@@ -4,7 +4,9 @@
 A face passes (ours) when the CLI exits 0 and its mesh has: dense deviation <= T, the boundary
 within T of the exact trimmed edges both ways, no zero-area triangle, no duplicate vertex, no
 inverted triangle, and a 3D area within lower_bound.area_allowance of BRepGProp's. The codes in
-the tables say what failed: exit, >T (dense), bnd, zero, dup, inv, area.
+the tables say what failed: exit, >T (dense), bnd, zero, dup, inv, area; for OCCT also floor (its
+deflection floor, twice the face's largest edge/vertex tolerance, is above T: no deflection
+reaches T) and exc (OCCT threw on the face; the message is in results.json).
 """
 
 import collections
@@ -16,6 +18,8 @@ def failures(r, side="ours"):
     o = r.get(side) or {}
     if o.get("exit"):
         return ["exit"]
+    if o.get("status") == "exception":
+        return ["exc"]
     if "triangles" not in o:
         return ["none"]
     T, out = r["T"], []
@@ -35,6 +39,8 @@ def failures(r, side="ours"):
     if exact and abs(o["area_3d"] - exact) > 2 * lower_bound.area_allowance(exact, lb["kappa_max"],
                                                                              lb["boundary_length"], T):
         out.append("area")
+    if o.get("status") == "floor_above_T":  # OCCT: its deflection floor (2 x the edge tolerance) is above T
+        out.append("floor")
     return out
 
 
@@ -129,6 +135,17 @@ def per_class(results):
     return "\n".join(lines)
 
 
+def _occt_d(c):
+    """OCCT's deflection / T, and why when it did not reach T (tune()'s status)."""
+    st = c.get("status", "within_T")
+    if st == "exception":
+        return "exception"
+    d = f"{c.get('deflection_over_T', 0):.2f}" if c.get("deflection_over_T", 0) >= 0.005 else f"{c.get('deflection_over_T', 0):.1e}"
+    if st == "floor_above_T":
+        return f"{d} (not within T: floor {c['deflection_floor_over_T']:.1f} T)"
+    return d if st == "within_T" else f"{d} ({st.replace('_', ' ')})"
+
+
 def per_face(results):
     """Per model, one row per face and tolerance (in a <details> block)."""
     out = []
@@ -146,7 +163,7 @@ def per_face(results):
             body.append(f"| {r['face']} | {r['kind']} | {r['factor']:g} | {' '.join(f) or 'pass'} | "
                         f"{o.get('dense_deviation_over_T', 0):.2f} | {b:.2f} | "
                         f"{(o.get('zero_area_uv') or 0) + (o.get('zero_area_3d') or 0)} | {o.get('triangles', '–')} | "
-                        f"{c.get('triangles', '–')} | {c.get('deflection_over_T', 0):.2f} | "
+                        f"{c.get('triangles', '–')} | {_occt_d(c)} | "
                         f"{_ratio(o.get('triangles'), c.get('triangles'))} | {r['lower_bound']['bound']:.0f} | "
                         f"{_fmt_ms(o.get('ms_min'))} | {_fmt_ms(c.get('ms_min'))} |")
         out.append(f"<details><summary>{model}: {len(rows) // 2} faces</summary>\n\n{head}\n" + "\n".join(body)
@@ -176,9 +193,11 @@ def solids_table(solids):
         for a in s["at"]:
             o, u = a["occt"], a["ours_per_face"]
             errs = f" ({len(u['errors'])} errors)" if u["errors"] else ""
-            lines.append(f"| {s['model']} | {s['faces']} | {s['edges']} | {a['factor']:g} | {o['triangles']} | "
-                         f"{o['deflection_over_T']:.2f} | {o['worst_face_over_T']:.2f} | {_fmt_ms(o['ms'])} "
-                         f"({_fmt_ms(o.get('cpu_ms'))}) | {o['open_edges']} | {u['triangles']}{errs} | "
+            occt = (f"{o['triangles']} | {o['deflection_over_T']:.2f} | {o['worst_face_over_T']:.2f}"
+                    f"{'' if o.get('status', 'within_T') == 'within_T' else ' (' + o['status'] + ')'} | "
+                    f"{_fmt_ms(o['ms'])} ({_fmt_ms(o.get('cpu_ms'))}) | {o['open_edges']}"
+                    if "triangles" in o else f"{o.get('status', '–')} | – | – | – | –")
+            lines.append(f"| {s['model']} | {s['faces']} | {s['edges']} | {a['factor']:g} | {occt} | {u['triangles']}{errs} | "
                          f"{u['worst_face_over_T']:.2f} | {_fmt_ms(u['ms'])} | {u['open_edges']} | "
                          f"{_scene_cells(a.get('ours_scene'))} | {st_text} |")
     return "\n".join(lines)
