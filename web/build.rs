@@ -1,27 +1,36 @@
-//! Bundles every `examples/patches/*.json` into the editor's examples menu.
+//! Bundles every `examples/patches/*.json` into the editor's examples menu, and every
+//! `examples/scenes/*.json` into its scenes.
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
-    let dir =
-        PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap()).join("../examples/patches");
-    println!("cargo:rerun-if-changed={}", dir.display());
-    let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "json"))
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    let mut src = String::from("/// Every bundled example: (file name, JSON text).\npub const EXAMPLES: &[(&str, &str)] = &[\n");
-    for p in &names {
-        println!("cargo:rerun-if-changed={}", p.display());
-        let name = p.file_name().unwrap().to_string_lossy();
-        let abs = p.canonicalize().unwrap_or_else(|_| p.clone());
-        writeln!(src, "    ({name:?}, include_str!({:?})),", abs.display().to_string()).unwrap();
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap()).join("..");
+    let mut src = String::new();
+    for (konst, what, dir) in [
+        ("EXAMPLES", "example", "examples/patches"),
+        ("SCENE_EXAMPLES", "example scene", "examples/scenes"),
+    ] {
+        let dir = root.join(dir);
+        println!("cargo:rerun-if-changed={}", dir.display());
+        let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .map(|rd| {
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                    .collect()
+            })
+            .unwrap_or_default();
+        names.sort();
+        writeln!(src, "/// Every bundled {what}: (file name, JSON text).").unwrap();
+        writeln!(src, "pub const {konst}: &[(&str, &str)] = &[").unwrap();
+        for p in &names {
+            println!("cargo:rerun-if-changed={}", p.display());
+            let name = p.file_name().unwrap().to_string_lossy();
+            let abs = p.canonicalize().unwrap_or_else(|_| p.clone());
+            writeln!(src, "    ({name:?}, include_str!({:?})),", abs.display().to_string())
+                .unwrap();
+        }
+        src.push_str("];\n");
     }
-    src.push_str("];\n");
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("examples.rs");
     std::fs::write(out, src).unwrap();
 }

@@ -14,6 +14,7 @@ use nurbs_patch::RawPatch;
 use crate::analysis::{self, Analysis, CurvatureField, DeviationField, Shading};
 use crate::focus::{self, Focus};
 use crate::linked::{self, Highlight, Hover, Source};
+use crate::model_view::Model;
 use crate::preview::{self, PreviewMesh};
 use crate::refine;
 use crate::scene_list::SceneDoc;
@@ -21,6 +22,8 @@ use crate::share::Link;
 use crate::state::Editor;
 use crate::view3d::{self, Camera, GpuData, Renderer, Show3d};
 use crate::{diagram_view, panels, pick, platform, EXAMPLES};
+
+mod model;
 
 /// Isoparm samples per knot span (see [`preview::isoparms`]).
 pub const ISO_PER_SPAN: usize = 8;
@@ -127,6 +130,10 @@ type MeshKey = (u64, u64, u64);
 
 type SceneKey = (u64, Option<MeshKey>, u32, u32, bool);
 
+/// What the model view was last checked for: the scene opened, the document revision, the
+/// active patch, the tolerance and smallest angle bits.
+type ModelKey = (u64, u64, usize, u64, u64);
+
 /// A UI action, run at the end of the frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -212,6 +219,19 @@ pub struct EditorApp {
     saved: Option<(u64, Settings, web_time::Instant)>,
     /// The open scene, when a scene file was opened (the editor holds its active patch).
     pub model: Option<SceneDoc>,
+    /// Whether the 3D view shows the whole open scene (the model view; on when a scene opens).
+    pub model_view: bool,
+    /// The model view's mesh: the core's scene tessellation of the open scene.
+    pub scene_model: Option<Model>,
+    scene_generation: u64,
+    model_key: Option<ModelKey>,
+    /// The scene and settings the model was built from (a real change re-meshes it).
+    model_built: Option<(nurbs_patch::scene::Scene, crate::scene_list::MeshSettings)>,
+    model_gpu: Arc<GpuData>,
+    model_gpu_key: Option<(u64, usize)>,
+    model_rev: u64,
+    model_edges: Vec<[[f64; 3]; 2]>,
+    model_fit_pending: bool,
 }
 
 impl EditorApp {
@@ -250,6 +270,16 @@ impl EditorApp {
             saved: None,
             marker3d: None,
             model: None,
+            model_view: false,
+            scene_model: None,
+            scene_generation: 0,
+            model_key: None,
+            model_built: None,
+            model_gpu: Arc::new(GpuData::default()),
+            model_gpu_key: None,
+            model_rev: 0,
+            model_edges: Vec::new(),
+            model_fit_pending: false,
         }
     }
 
@@ -496,6 +526,9 @@ impl EditorApp {
                         self.status = format!("opened {name}: {} patches", doc.rows.len());
                         let patch_name = format!("{name}: {}", doc.rows[0].name);
                         self.model = Some(doc);
+                        self.scene_generation += 1;
+                        self.model_view = true;
+                        self.model_fit_pending = true;
                         self.editor.edit(None, |r| *r = raw);
                         self.editor.load_error = None;
                         self.settings.fit_pending = true;
@@ -540,7 +573,8 @@ impl EditorApp {
                 doc.active = k;
                 self.settings.patch_name = format!("{}: {}", doc.file_name, doc.rows[k].name);
                 self.editor.edit(None, |r| *r = raw);
-                self.settings.fit_pending = true;
+                // The model view keeps its camera on the model.
+                self.settings.fit_pending = !self.model_shown();
                 self.settings.diagram_window = None;
                 self.selected_point = None;
                 self.mesh_key = None;
@@ -565,7 +599,8 @@ impl EditorApp {
             ),
             Command::ExportObj | Command::ExportGlb | Command::ExportPng => self.export(&cmd),
             Command::FitView => {
-                self.settings.fit_pending = true;
+                self.model_fit_pending = self.model_shown();
+                self.settings.fit_pending = !self.model_fit_pending;
                 self.settings.diagram_window = None;
                 self.mesh_key = None;
             }
@@ -641,6 +676,7 @@ impl EditorApp {
 
         self.refresh_mesh();
         self.refresh_gpu();
+        self.refresh_model();
 
         let t = web_time::Instant::now();
         egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self, &mut cmds));
@@ -661,6 +697,7 @@ impl EditorApp {
         }
         self.refresh_mesh();
         self.refresh_gpu();
+        self.refresh_model();
         self.timings.validate = self.editor.validate_ms();
         self.autosave(&ctx);
         let t = web_time::Instant::now();
@@ -785,6 +822,8 @@ impl EditorApp {
         let hover_uv = self.view_diagram(ui, right);
         let t = web_time::Instant::now();
         self.hover = match (hover3d, hover_uv, self.editor.patch()) {
+            // The model view shows the scene, not this patch's mesh: no surface hover there.
+            (Some(_), _, _) if self.model_shown() => None,
             (Some((mvp, ndc)), _, Some(patch)) => self.mesh.core.as_ref().and_then(|m| {
                 let (o, d) = pick::ray(&mvp, ndc)?;
                 let p = pick::pick(patch.surface(), m, o, d)?;
@@ -801,9 +840,16 @@ impl EditorApp {
     fn view_3d(&mut self, ui: &mut Ui, rect: Rect) -> Option<(glam::Mat4, [f32; 2])> {
         let net = self.net();
         let empty = Vec::new();
+        let (gpu, shade, shown) = self.view_data();
+        let open_edges: &[[[f64; 3]; 2]] = if shown { &self.model_edges } else { &[] };
+        let edge_colour = egui::Color32::from_rgb(
+            crate::model_view::OPEN_EDGE[0],
+            crate::model_view::OPEN_EDGE[1],
+            crate::model_view::OPEN_EDGE[2],
+        );
         let input = view3d::View3dInput {
             show: &self.settings.show,
-            shade: self.shade(),
+            shade,
             net: net.as_ref().map(|(nu, nv, p)| (*nu, *nv, p.as_slice())),
             selected: self.selected_point,
             marker: self
@@ -812,10 +858,10 @@ impl EditorApp {
                 .map(|h| h.point)
                 .or_else(|| self.focus.as_ref().and_then(|(_, h)| h.mark3d)),
             highlight: self.focus.as_ref().map_or(&empty, |(_, h)| &h.lines3d),
+            open_edges: (open_edges, edge_colour),
         };
         let mut ui3 = ui.new_child(egui::UiBuilder::new().max_rect(rect));
-        let out =
-            view3d::ui(&mut ui3, &mut self.settings.camera, &self.renderer, &self.gpu, &input);
+        let out = view3d::ui(&mut ui3, &mut self.settings.camera, &self.renderer, &gpu, &input);
         self.handles3d = out.handles;
         self.marker3d = out.marker;
         if let Some((k, p)) = out.dragged {
@@ -826,6 +872,19 @@ impl EditorApp {
         }
         if out.drag_ended {
             self.editor.end_coalesce();
+        }
+        // A click on a patch of the model selects it for editing.
+        let picked = out.clicked_ndc.filter(|_| self.model_shown()).and_then(|ndc| {
+            let (o, d) = pick::ray(&out.mvp, ndc)?;
+            self.scene_model.as_ref()?.pick(o, d)
+        });
+        if let Some(k) = picked.filter(|&k| self.model.as_ref().is_some_and(|m| m.active != k)) {
+            let ctx = ui.ctx().clone();
+            self.run(&ctx, Command::PickPatch(k));
+        }
+        if self.model_shown() {
+            self.model_overlay(ui, rect);
+            return None;
         }
         self.analysis_overlay(ui, rect);
         let painter = ui.painter_at(rect);
@@ -1013,6 +1072,7 @@ impl EditorApp {
             }),
             "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error})).collect::<Vec<_>>()),
             "sceneActive": self.model.as_ref().map(|d| d.active),
+            "model": self.model_state(),
             "link": self.link.as_ref().ok(),
             "linkError": self.link.as_ref().err().filter(|e| !e.is_empty()),
         })

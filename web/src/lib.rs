@@ -11,6 +11,7 @@ pub mod diagram_view;
 pub mod focus;
 pub mod fonts;
 pub mod linked;
+pub mod model_view;
 pub mod panels;
 pub mod pick;
 pub mod platform;

@@ -9,7 +9,7 @@ use crate::app::{Command, EditorApp};
 use crate::refine;
 use crate::state::Selection;
 use crate::trims;
-use crate::EXAMPLES;
+use crate::{EXAMPLES, SCENE_EXAMPLES};
 
 /// The top menu bar.
 pub fn menu_bar(ui: &mut Ui, app: &mut EditorApp, cmds: &mut Vec<Command>) {
@@ -40,6 +40,15 @@ pub fn menu_bar(ui: &mut Ui, app: &mut EditorApp, cmds: &mut Vec<Command>) {
                 rects.insert(format!("example_{name}"), r.rect);
                 if r.clicked() {
                     cmds.push(Command::LoadExample((*name).to_string()));
+                }
+            }
+            ui.separator();
+            ui.weak("Scenes");
+            for (name, text) in SCENE_EXAMPLES {
+                let r = ui.button(*name);
+                rects.insert(format!("scene_example_{name}"), r.rect);
+                if r.clicked() {
+                    cmds.push(Command::LoadText((*name).to_string(), (*text).to_string()));
                 }
             }
         });
@@ -171,9 +180,32 @@ fn scene_ui(ui: &mut Ui, app: &mut EditorApp) {
         cmd = Some(Command::SaveScene);
     }
     app.rects.extend(rects);
+    model_ui(ui, app);
     if let Some(c) = cmd {
         let ctx = ui.ctx().clone();
         app.run(&ctx, c);
+    }
+}
+
+/// The model view's switch, its status line and the patches it leaves out.
+fn model_ui(ui: &mut Ui, app: &mut EditorApp) {
+    let r = ui
+        .checkbox(&mut app.model_view, "Model view: the whole scene in 3D")
+        .on_hover_text("the scene's merged mesh (welded where it has stitching ids), open edges in red; click a patch to edit it");
+    app.rects.insert("model_view".into(), r.rect);
+    let Some(m) = app.scene_model.as_ref().filter(|_| app.model_view) else { return };
+    ui.label(m.status_line());
+    if m.open_edges() > 0 {
+        let c = crate::model_view::OPEN_EDGE;
+        ui.colored_label(Color32::from_rgb(c[0], c[1], c[2]), "open edges drawn in red");
+    }
+    for l in &m.left_out {
+        ui.colored_label(Color32::RED, format!("left out: {}", l.error));
+    }
+    if let Some(t) = &m.tess {
+        for w in t.warnings.iter().take(5) {
+            ui.colored_label(Color32::from_rgb(0xd0, 0x90, 0x20), w.to_string());
+        }
     }
 }
 
@@ -424,7 +456,10 @@ fn tess_ui(ui: &mut Ui, app: &mut EditorApp) {
         let r = ui.add(
             egui::Slider::new(&mut tol, (1e-4 * size)..=(5e-2 * size))
                 .logarithmic(true)
-                .max_decimals(6),
+                .max_decimals(6)
+                // Not `Always`: that rounds the shown value to 6 decimals in every frame, and
+                // the rounding then moved the tolerance off the core's default 1e-3.
+                .clamping(egui::SliderClamping::Edits),
         );
         app.rects.insert("tolerance_slider".into(), r.rect);
         if r.changed() && tol > 0.0 {

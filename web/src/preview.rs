@@ -35,6 +35,26 @@ pub struct PreviewMesh {
 }
 
 impl PreviewMesh {
+    /// The display form (f32) of a core mesh, without the core mesh itself.
+    #[must_use]
+    pub fn display(m: &Mesh, ms: f64) -> PreviewMesh {
+        PreviewMesh {
+            positions: m.positions.iter().map(|p| p.map(|x| x as f32)).collect(),
+            normals: m.normals.iter().map(|p| p.map(|x| x as f32)).collect(),
+            uvs: m.uvs.iter().map(|p| p.map(|x| x as f32)).collect(),
+            indices: m.indices.clone(),
+            max_deviation: m.max_deviation,
+            tolerance: m.tolerance,
+            ms,
+            ..PreviewMesh::default()
+        }
+    }
+
+    fn with_core(mut self, m: Mesh) -> Self {
+        self.core = Some(Arc::new(m));
+        self
+    }
+
     /// Number of triangles.
     #[must_use]
     pub fn triangle_count(&self) -> usize {
@@ -63,17 +83,11 @@ pub fn mesh(patch: &Patch, tolerance: f64, min_angle: f64) -> PreviewMesh {
     let ms = t0.elapsed().as_secs_f64() * 1000.0;
     match result {
         Ok((m, region)) => PreviewMesh {
-            positions: m.positions.iter().map(|p| p.map(|x| x as f32)).collect(),
-            normals: m.normals.iter().map(|p| p.map(|x| x as f32)).collect(),
-            uvs: m.uvs.iter().map(|p| p.map(|x| x as f32)).collect(),
-            indices: m.indices.clone(),
-            max_deviation: m.max_deviation,
-            tolerance: m.tolerance,
-            ms,
-            error: None,
-            core: Some(Arc::new(m)),
+            core: None,
             region: Some(Arc::new(region)),
-        },
+            ..PreviewMesh::display(&m, ms)
+        }
+        .with_core(m),
         Err(e) => {
             PreviewMesh { error: Some(e.to_string()), tolerance, ms, ..PreviewMesh::default() }
         }

@@ -80,12 +80,21 @@ impl SceneDoc {
     /// Stores the editor's document as the active patch and refreshes its row.
     pub fn store(&mut self, raw: &RawPatch, mesh: MeshSettings) {
         if let Some(p) = self.scene.patches.get_mut(self.active) {
-            if p.raw != *raw {
-                p.raw = raw.clone();
-                p.read_errors.clear();
+            if put(p, raw) {
                 self.rows[self.active] = row(p, mesh);
             }
         }
+    }
+
+    /// The scene with the editor's document as the active patch (what [`SceneDoc::store`]
+    /// would make it), leaving the list as it is.
+    #[must_use]
+    pub fn with_active(&self, raw: &RawPatch) -> Scene {
+        let mut scene = self.scene.clone();
+        if let Some(p) = scene.patches.get_mut(self.active) {
+            put(p, raw);
+        }
+        scene
     }
 
     /// The scene's text in its own format.
@@ -97,6 +106,16 @@ impl SceneDoc {
             .map(|w| w.text)
             .map_err(|e| e.to_string())
     }
+}
+
+/// Puts `raw` into `p` (its reading errors then no longer apply); whether it changed.
+fn put(p: &mut ScenePatch, raw: &RawPatch) -> bool {
+    if p.raw == *raw {
+        return false;
+    }
+    p.raw = raw.clone();
+    p.read_errors.clear();
+    true
 }
 
 fn row(p: &ScenePatch, mesh: MeshSettings) -> Row {

@@ -518,6 +518,8 @@ pub struct View3dInput<'a> {
     pub marker: Option<[f64; 3]>,
     /// Highlighted polylines (what a validation message names).
     pub highlight: &'a [Vec<[f64; 3]>],
+    /// Segments drawn bright over everything (the model view's open edges) and their colour.
+    pub open_edges: (&'a [[[f64; 3]; 2]], Color32),
 }
 
 /// What the 3D view reports back for the frame.
@@ -532,6 +534,8 @@ pub struct View3dOutput {
     pub handles: Vec<(usize, Pos2)>,
     /// The pointer over the view (not dragging), in normalised device coordinates.
     pub hover_ndc: Option<[f32; 2]>,
+    /// Where the view was clicked (not dragged), in normalised device coordinates.
+    pub clicked_ndc: Option<[f32; 2]>,
     /// The projection-view matrix of this frame.
     pub mvp: Mat4,
     /// Where the marker was drawn.
@@ -577,18 +581,21 @@ pub fn ui(
 
     let m = cam.matrix(rect.width() / rect.height().max(1.0));
     let busy = ui.input(|i| i.pointer.any_down());
-    let hover_ndc = resp.hover_pos().filter(|_| !resp.dragged() && !busy).map(|p| {
+    let ndc = |p: Pos2| {
         [
             (p.x - rect.left()) / rect.width().max(1.0) * 2.0 - 1.0,
             1.0 - (p.y - rect.top()) / rect.height().max(1.0) * 2.0,
         ]
-    });
+    };
+    let hover_ndc = resp.hover_pos().filter(|_| !resp.dragged() && !busy).map(ndc);
+    let clicked_ndc = resp.interact_pointer_pos().filter(|_| resp.clicked()).map(ndc);
     let mut out = View3dOutput {
         rect,
         dragged: None,
         drag_ended: false,
         handles: Vec::new(),
         hover_ndc,
+        clicked_ndc,
         mvp: m,
         marker: None,
     };
@@ -622,6 +629,12 @@ pub fn ui(
     for line in input.highlight {
         let pts: Vec<Pos2> = line.iter().filter_map(|&p| project(p).map(|q| q.0)).collect();
         painter.add(egui::Shape::line(pts, Stroke::new(3.0, Color32::from_rgb(0xff, 0x40, 0xe0))));
+    }
+    let (edges, colour) = input.open_edges;
+    for e in edges {
+        if let (Some(a), Some(b)) = (project(e[0]), project(e[1])) {
+            painter.line_segment([a.0, b.0], Stroke::new(2.5, colour));
+        }
     }
     if input.show.control_net {
         if let Some(net) = input.net {
