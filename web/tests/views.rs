@@ -253,8 +253,11 @@ fn picking_a_ray_lands_on_the_exact_surface() {
     let patch = app.editor.patch().unwrap();
     let mesh = app.mesh.core.clone().unwrap();
     let s = patch.surface();
-    // A ray from above, tilted a little, through the surface point of a mesh vertex's (u, v).
-    let uv = DVec2::from_array(mesh.uvs[mesh.vertex_count() / 2]);
+    // A ray from above, tilted a little, through the surface point at the (u, v) of a mesh
+    // triangle's centroid (inside the kept region: a vertex may lie on its boundary, where a
+    // tilted ray can pass just outside the mesh).
+    let tri = &mesh.indices[3 * (mesh.triangle_count() / 2)..][..3];
+    let uv = tri.iter().map(|&i| DVec2::from_array(mesh.uvs[i as usize])).sum::<DVec2>() / 3.0;
     let target = s.point(uv.x, uv.y).unwrap();
     let o = target + DVec3::new(0.3, -0.2, 5.0);
     let d = (target - o).normalize();
