@@ -232,6 +232,8 @@ pub struct EditorApp {
     model_rev: u64,
     model_edges: Vec<[[f64; 3]; 2]>,
     model_fit_pending: bool,
+    /// The scene index of the model's patch under the pointer.
+    pub model_hover: Option<usize>,
 }
 
 impl EditorApp {
@@ -280,6 +282,7 @@ impl EditorApp {
             model_rev: 0,
             model_edges: Vec::new(),
             model_fit_pending: false,
+            model_hover: None,
         }
     }
 
@@ -873,11 +876,14 @@ impl EditorApp {
         if out.drag_ended {
             self.editor.end_coalesce();
         }
-        // A click on a patch of the model selects it for editing.
-        let picked = out.clicked_ndc.filter(|_| self.model_shown()).and_then(|ndc| {
+        // The patch of the model under the pointer; a click on one selects it for editing.
+        let model_pick = |ndc: [f32; 2]| {
             let (o, d) = pick::ray(&out.mvp, ndc)?;
             self.scene_model.as_ref()?.pick(o, d)
-        });
+        };
+        let shown = self.model_shown();
+        self.model_hover = out.hover_ndc.filter(|_| shown).and_then(model_pick);
+        let picked = out.clicked_ndc.filter(|_| shown).and_then(model_pick);
         if let Some(k) = picked.filter(|&k| self.model.as_ref().is_some_and(|m| m.active != k)) {
             let ctx = ui.ctx().clone();
             self.run(&ctx, Command::PickPatch(k));

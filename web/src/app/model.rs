@@ -95,7 +95,7 @@ impl EditorApp {
         let Some(m) = self.scene_model.as_ref() else { return };
         let bar = egui::Rect::from_min_size(
             rect.min + egui::vec2(8.0, 6.0),
-            egui::vec2(rect.width() - 16.0, 24.0),
+            egui::vec2(rect.width() - 16.0, 48.0),
         );
         let mut child = ui.new_child(egui::UiBuilder::new().max_rect(bar));
         let frame = egui::Frame::new()
@@ -103,9 +103,14 @@ impl EditorApp {
             .corner_radius(4.0)
             .inner_margin(egui::Margin::symmetric(6, 2));
         let r = frame.show(&mut child, |ui| {
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 ui.strong("Model");
                 ui.label(m.status_line());
+                let names = self.model.as_ref().map(|d| &d.rows);
+                let hover = self.model_hover.and_then(|k| names.and_then(|r| r.get(k)));
+                if let Some(row) = hover {
+                    ui.weak(format!("· {} (click to edit)", row.name));
+                }
             });
         });
         self.rects.insert("model_status".into(), r.response.rect);
@@ -134,6 +139,7 @@ impl EditorApp {
             "status": m.status_line(),
             "leftOut": m.left_out.iter().map(|l| serde_json::json!({"index": l.index, "name": l.name, "error": l.error})).collect::<Vec<_>>(),
             "warnings": m.tess.as_ref().map_or(0, |t| t.warnings.len()),
+            "hover": self.model_hover,
         })
     }
 }
