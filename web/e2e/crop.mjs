@@ -13,6 +13,11 @@ const shots = [['21-gaussian.png', 'editor-gaussian.png'], ['22-mean.png', 'edit
   ['24-zebra.png', 'editor-zebra.png'], ['26b-deviation.png', 'editor-deviation.png'],
   ['28-hover-diagram.png', 'editor-linked.png'],
   ['30-focus-knot.png', 'editor-focus-knot.png']];
+// Whole pages (the panels show what the picture is about).
+for (const [from, to] of [['40-model-closed.png', 'editor-model.png']]) {
+  fs.copyFileSync(path.join(art, from), path.join(repo, 'docs', to));
+  console.log(`docs/${to}: the whole page of ${from}`);
+}
 for (const [from, to] of shots) {
   const src = PNG.sync.read(fs.readFileSync(path.join(art, from)));
   const out = new PNG({ width: w, height: h });

@@ -318,6 +318,81 @@ const wasmGzip = zlib.gzipSync(wasmBytes, { level: 9 }).length;
 console.log(`     module: ${wasmBytes.length} bytes, ${wasmGzip} bytes gzip -9`);
 check(wasmGzip <= MODULE_GZIP_BUDGET, `the editor's module is ${(wasmGzip / 1e6).toFixed(3)} MB gzip (budget ${MODULE_GZIP_BUDGET / 1e6} MB)`);
 
+
+class SkipRest extends Error {}
+// ---- the model view (#17 item 4, #19 item 1): a scene's merged mesh, open edges highlighted ----
+const OPEN_EDGE = [0xff, 0x20, 0x20];
+async function openSceneExample(name) {
+  const rev = (await state()).model?.rev ?? -1;
+  for (let attempt = 0; attempt < 3 && (await state()).status !== `opened ${name}: ${(await state()).scenePatches?.length} patches`; attempt++) {
+    await page.mouse.click(...center(await openMenu('menu_examples', `scene_example_${name}`)));
+    for (let i = 0; i < 60 && !((await state()).status ?? '').startsWith(`opened ${name}`); i++) await frames(1);
+  }
+  await waitFor((r) => window.__nurbsEditor.model.shown && window.__nurbsEditor.model.rev > r, `the model of ${name}`, 60000, rev);
+  await page.mouse.move(2, 890);
+  await frames(4);
+}
+async function modelViewChecks() {
+  // The bundled closed model: welded, no open edge, every patch in it.
+  const closed = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'scenes', 'capsule_cylinder.json'), 'utf8'));
+  await openSceneExample('capsule_cylinder.json');
+  let s = await state();
+  const m = s.model;
+  const sum = m.trianglesPerPatch.reduce((a, b) => a + b, 0);
+  check(m.shown && m.patches === closed.patches.length && m.leftOut.length === 0 && m.openEdges === 0 && m.closed,
+    `the closed model: ${m.status} (closed ${m.closed})`);
+  check(m.trianglesPerPatch.every((n) => n > 0) && sum === m.triangles && m.maxDeviation <= m.tolerance,
+    `its patches' triangles (${m.trianglesPerPatch.join(' + ')}) sum to ${m.triangles}; deviation ${m.maxDeviation.toExponential(3)} <= ${m.tolerance.toExponential(3)}`);
+  const img = await shot('40-model-closed.png');
+  const view = s.rects.view3d;
+  const st = regionStats(img, view, [0x24, 0x27, 0x2e]);
+  check(st.share > 0.1 && st.shades > 30, `the model is drawn: ${(100 * st.share).toFixed(1)}% of the 3D view, ${st.shades} shades`);
+  const red0 = countColour(img, view, OPEN_EDGE, 60);
+  check(red0 < 20, `no open-edge colour on the closed model (${red0} pixels)`);
+  // The selected patch is highlighted (warm yellow), the others tinted.
+  const yellow = surfacePixels(img, view).filter(([x, y]) => { const [r, g, b] = px(img, x, y); return r > 120 && g > 0.75 * r && b < 0.55 * r; }).length;
+  check(yellow > 20, `the selected patch ${s.sceneActive} is highlighted (${yellow} sampled pixels)`);
+  // Hover the model until a patch other than the selected one is under the pointer; click it.
+  const pts = surfacePixels(img, view);
+  let target = null;
+  for (let i = 0; i < pts.length && !target; i += Math.max(1, Math.floor(pts.length / 60))) {
+    await hoverAt(pts[i][0], pts[i][1], 2);
+    const h = (await state()).model.hover;
+    if (h !== null && h !== undefined && h !== (await state()).sceneActive) target = [pts[i], h];
+  }
+  check(target !== null, `a patch other than the selected one is under the pointer (${target?.[1]})`);
+  if (target) {
+    const [[x, y], k] = target;
+    const cam = JSON.stringify((await state()).camera);
+    for (let attempt = 0; attempt < 3 && (await state()).sceneActive !== k; attempt++) {
+      await page.mouse.click(x, y);
+      for (let i = 0; i < 20 && (await state()).sceneActive !== k; i++) await frames(1);
+    }
+    await page.mouse.move(2, 890);
+    await frames(3);
+    s = await state();
+    check(s.sceneActive === k && s.name.endsWith(closed.patches[k].name) && JSON.stringify(s.camera) === cam,
+      `clicking ${closed.patches[k].name} in the model edits it (active ${s.sceneActive}, "${s.name}")`);
+    const img2 = await shot('41-model-picked.png');
+    check(changedShare(img, img2, view) > 0.005, 'the highlight moved to the clicked patch');
+  }
+  // A scene without stitching: the patches' own meshes merged; their open edges drawn bright.
+  await openSceneExample('gallery.json');
+  s = await state();
+  check(s.model.shown && s.model.openEdges > 0 && !s.model.closed && s.model.leftOut.length === 0,
+    `a scene without stitching: ${s.model.status}`);
+  const img3 = await shot('42-model-open-edges.png');
+  const red = countColour(img3, s.rects.view3d, OPEN_EDGE, 60);
+  check(red > 200, `its open edges are highlighted (${red} pixels of the open-edge colour)`);
+  // The switch: off shows the patch being edited, on the model again.
+  await page.mouse.click(...center(await stableRect('model_view')));
+  for (let i = 0; i < 20 && (await state()).model.shown; i++) await frames(1);
+  check(!(await state()).model.shown, 'the model view switches off');
+  await page.mouse.click(...center(await stableRect('model_view')));
+  for (let i = 0; i < 20 && !(await state()).model.shown; i++) await frames(1);
+  check((await state()).model.shown, 'and on again');
+}
+
 try {
   const t0 = Date.now();
   await page.goto(base);
@@ -325,6 +400,11 @@ try {
   console.log(`     ready after ${Date.now() - t0} ms; WebGL ${JSON.stringify(await page.evaluate(() => window.__nurbsRenderer))}`);
   await settle();
   let s = await state();
+  if (process.env.E2E_ONLY === 'model') {
+    // A quick run of the model view's checks alone (E2E_ONLY=model node editor.test.mjs).
+    await modelViewChecks();
+    throw new SkipRest();
+  }
   check(s.valid === true, 'the bundled example is valid');
   check(s.senses.length === 2, `the example has two trim loops (senses ${JSON.stringify(s.senses)})`);
   check(s.triangles > 50, `a mesh is shown (${s.triangles} triangles)`);
@@ -808,9 +888,12 @@ try {
     `Save scene downloaded ${dl.suggestedFilename()} with its ${savedScene.patches?.length} patches`);
   }
 
+  await modelViewChecks();
+
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {
-  check(false, `exception: ${e.stack ?? e}`);
+  if (e instanceof SkipRest) console.log('     E2E_ONLY=model: the other checks were skipped');
+  else check(false, `exception: ${e.stack ?? e}`);
 } finally {
   await context.close();
   server.close();
