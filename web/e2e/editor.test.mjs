@@ -375,6 +375,29 @@ async function modelViewChecks() {
       `clicking ${closed.patches[k].name} in the model edits it (active ${s.sceneActive}, "${s.name}")`);
     const img2 = await shot('41-model-picked.png');
     check(changedShare(img, img2, view) > 0.005, 'the highlight moved to the clicked patch');
+    // Drag one of its control points: the model is meshed again when the drag ends.
+    const h = s.handles3d.find((q) => q[1] > view[0] + 40 && q[1] < view[0] + view[2] - 40 && q[2] > view[1] + 80 && q[2] < view[1] + view[3] - 80);
+    check(h !== undefined, `a handle of ${closed.patches[k].name} in the view (${s.handles3d.length} handles)`);
+    if (h) {
+      const [rev, p0] = [s.model.rev, s.points[h[0]]];
+      await page.mouse.move(h[1], h[2]);
+      await page.mouse.down();
+      for (let i = 1; i <= 8; i++) {
+        await page.mouse.move(h[1], h[2] - 6 * i);
+        await page.waitForTimeout(30);
+      }
+      const during = await state();
+      await page.mouse.up();
+      await waitFor((r) => window.__nurbsEditor.model.rev > r, 'the model to follow the drag', 30000, rev);
+      await page.mouse.move(2, 890);
+      await frames(3);
+      s = await state();
+      const moved = Math.hypot(...[0, 1, 2].map((c) => s.points[h[0]][c] - p0[c]));
+      check(moved > 0 && during.model.rev === rev && s.model.rev > rev,
+        `dragging P${h[0]} of ${closed.patches[k].name} (moved ${moved.toFixed(3)}) re-meshed the model once the drag ended: ${s.model.status}`);
+      const img4 = await shot('41b-model-edited.png');
+      check(changedShare(img2, img4, view) > 0.002, 'the model view shows the edit');
+    }
   }
   // A scene without stitching: the patches' own meshes merged; their open edges drawn bright.
   await openSceneExample('gallery.json');

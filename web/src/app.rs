@@ -234,6 +234,8 @@ pub struct EditorApp {
     model_fit_pending: bool,
     /// The scene index of the model's patch under the pointer.
     pub model_hover: Option<usize>,
+    /// Whether a pointer button is down this frame (a drag: the model waits for its end).
+    pointer_down: bool,
 }
 
 impl EditorApp {
@@ -283,6 +285,7 @@ impl EditorApp {
             model_edges: Vec::new(),
             model_fit_pending: false,
             model_hover: None,
+            pointer_down: false,
         }
     }
 
@@ -665,6 +668,7 @@ impl EditorApp {
         }
         self.frame += 1;
         self.rects.clear();
+        self.pointer_down = ctx.input(|i| i.pointer.any_down());
         let mut cmds: Vec<Command> = Vec::new();
 
         // Files dropped on the page or opened with the picker; links pasted into the address bar.

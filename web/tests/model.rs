@@ -213,6 +213,29 @@ fn clicking_a_patch_in_the_model_edits_it_and_an_edit_remeshes_the_model() {
     frame(&ctx, &mut app, vec![]);
     let again: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
     assert_eq!(again["model"]["rev"], state["model"]["rev"]);
+    // A drag of a control-point handle: the model waits for the drag's end, then follows.
+    let handle = again["handles3d"][0].as_array().unwrap().clone();
+    let at = egui::pos2(handle[1].as_f64().unwrap() as f32, handle[2].as_f64().unwrap() as f32);
+    let press = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    let rev = again["model"]["rev"].clone();
+    let (revision, points) = (app.editor.revision(), app.editor.point_count());
+    frame(&ctx, &mut app, vec![egui::Event::PointerMoved(at)]);
+    frame(&ctx, &mut app, vec![press(at, true)]);
+    for i in 1..=4 {
+        let to = at + egui::vec2(0.0, -8.0 * i as f32);
+        frame(&ctx, &mut app, vec![egui::Event::PointerMoved(to)]);
+    }
+    let during: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
+    assert!(app.editor.revision() > revision && app.editor.point_count() == points, "dragged");
+    assert_eq!(during["model"]["rev"], rev, "no re-mesh while the pointer is down");
+    frame(&ctx, &mut app, vec![press(at + egui::vec2(0.0, -32.0), false)]);
+    let after: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
+    assert_ne!(after["model"]["rev"], rev, "re-meshed when the drag ended");
     // Off: the patch view, and the state says so.
     app.model_view = false;
     frame(&ctx, &mut app, vec![]);

@@ -17,7 +17,9 @@ impl EditorApp {
 
     /// Re-meshes the model when it is shown and the scene (with the document being edited as
     /// its active patch), the tolerance or the smallest angle changed; rebuilds its GPU data
-    /// when the model or the selected patch changed.
+    /// when the model or the selected patch changed. While a pointer button is down (a drag of
+    /// a control point or a slider) the model keeps its last mesh and is re-meshed when the
+    /// drag ends: meshing a whole scene takes longer than a frame.
     pub fn refresh_model(&mut self) {
         if !self.model_shown() {
             return;
@@ -30,7 +32,8 @@ impl EditorApp {
             self.settings.tolerance_rel.to_bits(),
             self.settings.min_angle.to_bits(),
         );
-        if self.model_key != Some(key) {
+        let wait = self.pointer_down && self.scene_model.is_some();
+        if self.model_key != Some(key) && !wait {
             self.model_key = Some(key);
             let scene = doc.with_active(self.editor.raw());
             let settings = self.mesh_settings();
