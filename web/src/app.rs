@@ -495,6 +495,7 @@ impl EditorApp {
             Ok(Some(link)) => {
                 let (name, json) = link.active_patch();
                 if self.editor.load_json(name, &json) {
+                    self.model = None;
                     self.settings = Settings {
                         patch_json: String::new(),
                         patch_name: name.to_owned(),
@@ -519,6 +520,8 @@ impl EditorApp {
             Command::LoadExample(name) => {
                 if let Some(text) = example(&name) {
                     self.editor.load_json(&name, text);
+                    // A patch of its own: it leaves the open scene (not its active patch).
+                    self.model = None;
                     self.settings.fit_pending = true;
                     self.settings.diagram_window = None;
                     self.settings.patch_name = name;
@@ -829,8 +832,6 @@ impl EditorApp {
         let hover_uv = self.view_diagram(ui, right);
         let t = web_time::Instant::now();
         self.hover = match (hover3d, hover_uv, self.editor.patch()) {
-            // The model view shows the scene, not this patch's mesh: no surface hover there.
-            (Some(_), _, _) if self.model_shown() => None,
             (Some((mvp, ndc)), _, Some(patch)) => self.mesh.core.as_ref().and_then(|m| {
                 let (o, d) = pick::ray(&mvp, ndc)?;
                 let p = pick::pick(patch.surface(), m, o, d)?;
@@ -893,6 +894,7 @@ impl EditorApp {
             self.run(&ctx, Command::PickPatch(k));
         }
         if self.model_shown() {
+            // No surface hover: the view shows the scene, not this patch's mesh.
             self.model_overlay(ui, rect);
             return None;
         }

@@ -241,4 +241,9 @@ fn clicking_a_patch_in_the_model_edits_it_and_an_edit_remeshes_the_model() {
     frame(&ctx, &mut app, vec![]);
     let off: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
     assert_eq!(off["model"]["shown"], false);
+    // A bundled patch example or a link is a document of its own: it leaves the scene.
+    app.model_view = true;
+    app.run(&ctx, Command::LoadExample("bicubic.json".into()));
+    assert!(app.model.is_none() && !app.model_shown());
+    frame(&ctx, &mut app, vec![]);
 }
