@@ -14,6 +14,7 @@ use nurbs_patch::RawPatch;
 use crate::analysis::{self, Analysis, CurvatureField, DeviationField, Shading};
 use crate::focus::{self, Focus};
 use crate::linked::{self, Highlight, Hover, Source};
+use crate::model_view::Model;
 use crate::preview::{self, PreviewMesh};
 use crate::refine;
 use crate::scene_list::SceneDoc;
@@ -21,6 +22,8 @@ use crate::share::Link;
 use crate::state::Editor;
 use crate::view3d::{self, Camera, GpuData, Renderer, Show3d};
 use crate::{diagram_view, panels, pick, platform, EXAMPLES};
+
+mod model;
 
 /// Isoparm samples per knot span (see [`preview::isoparms`]).
 pub const ISO_PER_SPAN: usize = 8;
@@ -127,6 +130,10 @@ type MeshKey = (u64, u64, u64);
 
 type SceneKey = (u64, Option<MeshKey>, u32, u32, bool);
 
+/// What the model view was last checked for: the scene opened, the document revision, the
+/// active patch, the tolerance and smallest angle bits.
+type ModelKey = (u64, u64, usize, u64, u64);
+
 /// A UI action, run at the end of the frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -212,6 +219,23 @@ pub struct EditorApp {
     saved: Option<(u64, Settings, web_time::Instant)>,
     /// The open scene, when a scene file was opened (the editor holds its active patch).
     pub model: Option<SceneDoc>,
+    /// Whether the 3D view shows the whole open scene (the model view; on when a scene opens).
+    pub model_view: bool,
+    /// The model view's mesh: the core's scene tessellation of the open scene.
+    pub scene_model: Option<Model>,
+    scene_generation: u64,
+    model_key: Option<ModelKey>,
+    /// The scene and settings the model was built from (a real change re-meshes it).
+    model_built: Option<(nurbs_patch::scene::Scene, crate::scene_list::MeshSettings)>,
+    model_gpu: Arc<GpuData>,
+    model_gpu_key: Option<(u64, usize)>,
+    model_rev: u64,
+    model_edges: Vec<[[f64; 3]; 2]>,
+    model_fit_pending: bool,
+    /// The scene index of the model's patch under the pointer.
+    pub model_hover: Option<usize>,
+    /// Whether a pointer button is down this frame (a drag: the model waits for its end).
+    pointer_down: bool,
 }
 
 impl EditorApp {
@@ -250,6 +274,18 @@ impl EditorApp {
             saved: None,
             marker3d: None,
             model: None,
+            model_view: false,
+            scene_model: None,
+            scene_generation: 0,
+            model_key: None,
+            model_built: None,
+            model_gpu: Arc::new(GpuData::default()),
+            model_gpu_key: None,
+            model_rev: 0,
+            model_edges: Vec::new(),
+            model_fit_pending: false,
+            model_hover: None,
+            pointer_down: false,
         }
     }
 
@@ -459,6 +495,7 @@ impl EditorApp {
             Ok(Some(link)) => {
                 let (name, json) = link.active_patch();
                 if self.editor.load_json(name, &json) {
+                    self.model = None;
                     self.settings = Settings {
                         patch_json: String::new(),
                         patch_name: name.to_owned(),
@@ -483,6 +520,8 @@ impl EditorApp {
             Command::LoadExample(name) => {
                 if let Some(text) = example(&name) {
                     self.editor.load_json(&name, text);
+                    // A patch of its own: it leaves the open scene (not its active patch).
+                    self.model = None;
                     self.settings.fit_pending = true;
                     self.settings.diagram_window = None;
                     self.settings.patch_name = name;
@@ -496,6 +535,9 @@ impl EditorApp {
                         self.status = format!("opened {name}: {} patches", doc.rows.len());
                         let patch_name = format!("{name}: {}", doc.rows[0].name);
                         self.model = Some(doc);
+                        self.scene_generation += 1;
+                        self.model_view = true;
+                        self.model_fit_pending = true;
                         self.editor.edit(None, |r| *r = raw);
                         self.editor.load_error = None;
                         self.settings.fit_pending = true;
@@ -540,7 +582,8 @@ impl EditorApp {
                 doc.active = k;
                 self.settings.patch_name = format!("{}: {}", doc.file_name, doc.rows[k].name);
                 self.editor.edit(None, |r| *r = raw);
-                self.settings.fit_pending = true;
+                // The model view keeps its camera on the model.
+                self.settings.fit_pending = !self.model_shown();
                 self.settings.diagram_window = None;
                 self.selected_point = None;
                 self.mesh_key = None;
@@ -565,7 +608,8 @@ impl EditorApp {
             ),
             Command::ExportObj | Command::ExportGlb | Command::ExportPng => self.export(&cmd),
             Command::FitView => {
-                self.settings.fit_pending = true;
+                self.model_fit_pending = self.model_shown();
+                self.settings.fit_pending = !self.model_fit_pending;
                 self.settings.diagram_window = None;
                 self.mesh_key = None;
             }
@@ -627,6 +671,7 @@ impl EditorApp {
         }
         self.frame += 1;
         self.rects.clear();
+        self.pointer_down = ctx.input(|i| i.pointer.any_down());
         let mut cmds: Vec<Command> = Vec::new();
 
         // Files dropped on the page or opened with the picker; links pasted into the address bar.
@@ -641,6 +686,7 @@ impl EditorApp {
 
         self.refresh_mesh();
         self.refresh_gpu();
+        self.refresh_model();
 
         let t = web_time::Instant::now();
         egui::Panel::top("menu").show(ui, |ui| panels::menu_bar(ui, self, &mut cmds));
@@ -661,6 +707,7 @@ impl EditorApp {
         }
         self.refresh_mesh();
         self.refresh_gpu();
+        self.refresh_model();
         self.timings.validate = self.editor.validate_ms();
         self.autosave(&ctx);
         let t = web_time::Instant::now();
@@ -801,9 +848,16 @@ impl EditorApp {
     fn view_3d(&mut self, ui: &mut Ui, rect: Rect) -> Option<(glam::Mat4, [f32; 2])> {
         let net = self.net();
         let empty = Vec::new();
+        let (gpu, shade, shown) = self.view_data();
+        let open_edges: &[[[f64; 3]; 2]] = if shown { &self.model_edges } else { &[] };
+        let edge_colour = egui::Color32::from_rgb(
+            crate::model_view::OPEN_EDGE[0],
+            crate::model_view::OPEN_EDGE[1],
+            crate::model_view::OPEN_EDGE[2],
+        );
         let input = view3d::View3dInput {
             show: &self.settings.show,
-            shade: self.shade(),
+            shade,
             net: net.as_ref().map(|(nu, nv, p)| (*nu, *nv, p.as_slice())),
             selected: self.selected_point,
             marker: self
@@ -812,10 +866,10 @@ impl EditorApp {
                 .map(|h| h.point)
                 .or_else(|| self.focus.as_ref().and_then(|(_, h)| h.mark3d)),
             highlight: self.focus.as_ref().map_or(&empty, |(_, h)| &h.lines3d),
+            open_edges: (open_edges, edge_colour),
         };
         let mut ui3 = ui.new_child(egui::UiBuilder::new().max_rect(rect));
-        let out =
-            view3d::ui(&mut ui3, &mut self.settings.camera, &self.renderer, &self.gpu, &input);
+        let out = view3d::ui(&mut ui3, &mut self.settings.camera, &self.renderer, &gpu, &input);
         self.handles3d = out.handles;
         self.marker3d = out.marker;
         if let Some((k, p)) = out.dragged {
@@ -826,6 +880,23 @@ impl EditorApp {
         }
         if out.drag_ended {
             self.editor.end_coalesce();
+        }
+        // The patch of the model under the pointer; a click on one selects it for editing.
+        let model_pick = |ndc: [f32; 2]| {
+            let (o, d) = pick::ray(&out.mvp, ndc)?;
+            self.scene_model.as_ref()?.pick(o, d)
+        };
+        let shown = self.model_shown();
+        self.model_hover = out.hover_ndc.filter(|_| shown).and_then(model_pick);
+        let picked = out.clicked_ndc.filter(|_| shown).and_then(model_pick);
+        if let Some(k) = picked.filter(|&k| self.model.as_ref().is_some_and(|m| m.active != k)) {
+            let ctx = ui.ctx().clone();
+            self.run(&ctx, Command::PickPatch(k));
+        }
+        if self.model_shown() {
+            // No surface hover: the view shows the scene, not this patch's mesh.
+            self.model_overlay(ui, rect);
+            return None;
         }
         self.analysis_overlay(ui, rect);
         let painter = ui.painter_at(rect);
@@ -1013,6 +1084,7 @@ impl EditorApp {
             }),
             "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error})).collect::<Vec<_>>()),
             "sceneActive": self.model.as_ref().map(|d| d.active),
+            "model": self.model_state(),
             "link": self.link.as_ref().ok(),
             "linkError": self.link.as_ref().err().filter(|e| !e.is_empty()),
         })
