@@ -229,12 +229,7 @@ impl Mesh {
     fn check_triangles(&self, out: &mut Vec<MeshDefect>) {
         let (ur, vr) = self.check_range();
         let min_uv_area = ZERO_AREA * ur.length() * vr.length();
-        let size = self.check_size();
-        let min_area = ZERO_AREA * size * size;
-        let on_one_side = |a: DVec2, b: DVec2| {
-            (a.x == b.x && (a.x == ur.min || a.x == ur.max))
-                || (a.y == b.y && (a.y == vr.min || a.y == vr.max))
-        };
+        let flat = ZeroArea3d::new(ur, vr, self.check_size());
         let mut seen: HashMap<[u32; 3], usize> = HashMap::new();
         let mut edges: HashMap<(u32, u32), u32> = HashMap::new();
         for k in 0..self.triangle_count() {
@@ -262,12 +257,7 @@ impl Mesh {
             let pts = t.map(|i| DVec3::from(self.positions[i as usize]));
             let [p, q, r] = pts;
             let g = (q - p).cross(r - p);
-            let uvs = [a, b, c];
-            let collapsed = (0..3).any(|j| {
-                let i = (j + 1) % 3;
-                on_one_side(uvs[j], uvs[i]) && pts[j].distance(pts[i]) <= 1e-12 * size
-            });
-            if uv2 > 0.0 && 0.5 * uv2 > min_uv_area && 0.5 * g.length() <= min_area && !collapsed {
+            if uv2 > 0.0 && 0.5 * uv2 > min_uv_area && flat.is_zero([a, b, c], pts) {
                 out.push(MeshDefect::ZeroArea { triangle: k, in_3d: true });
             }
             if g.length() > 1e-12 * (q - p).length().max((r - p).length()).powi(2) {
@@ -299,5 +289,36 @@ impl Mesh {
                 }
             }
         }
+    }
+}
+
+/// The rule of [`MeshDefect::ZeroArea`] in 3D, shared by [`Mesh::check`] and the tessellator
+/// (which leaves such triangles out, docs/FORMAT.md "Tessellation"): a 3D area at most
+/// `ZERO_AREA * size^2`, unless an edge of the triangle lies on a collapsed edge of the surface
+/// (both ends on the same side of the range at the same 3D point up to `1e-12 * size`).
+pub(crate) struct ZeroArea3d {
+    ur: Interval,
+    vr: Interval,
+    size: f64,
+}
+
+impl ZeroArea3d {
+    pub(crate) fn new(ur: Interval, vr: Interval, size: f64) -> Self {
+        ZeroArea3d { ur, vr, size }
+    }
+
+    /// Whether the triangle with parameter corners `uv` and 3D corners `p` has zero 3D area.
+    pub(crate) fn is_zero(&self, uv: [DVec2; 3], p: [DVec3; 3]) -> bool {
+        let (ur, vr) = (self.ur, self.vr);
+        let on_one_side = |a: DVec2, b: DVec2| {
+            (a.x == b.x && (a.x == ur.min || a.x == ur.max))
+                || (a.y == b.y && (a.y == vr.min || a.y == vr.max))
+        };
+        let collapsed = (0..3).any(|j| {
+            let i = (j + 1) % 3;
+            on_one_side(uv[j], uv[i]) && p[j].distance(p[i]) <= 1e-12 * self.size
+        });
+        0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length() <= ZERO_AREA * self.size * self.size
+            && !collapsed
     }
 }

@@ -148,3 +148,36 @@ fn grids_agree_with_pointwise_evaluation() {
     }
     assert!(evaluated >= 20, "only {evaluated} grids evaluated");
 }
+
+/// Triage helper: decodes every `tessellate` find in `FUZZ_TRIAGE` (a folder) into a fixture of
+/// tests/fixtures/regressions' form in `FUZZ_TRIAGE_OUT` (named for the find's file) and prints
+/// what the check says of each and how long it took,
+/// `FUZZ_TRIAGE=fuzz/open/tessellate FUZZ_TRIAGE_OUT=/tmp/t cargo test --release --test fuzz_props triage -- --ignored --nocapture`.
+#[test]
+#[ignore = "a tool: set FUZZ_TRIAGE"]
+fn triage() {
+    let Ok(dir) = std::env::var("FUZZ_TRIAGE") else { return };
+    let out = std::env::var("FUZZ_TRIAGE_OUT").ok();
+    let mut names: Vec<_> = std::fs::read_dir(&dir).expect("FUZZ_TRIAGE").flatten().collect();
+    names.sort_by_key(std::fs::DirEntry::file_name);
+    for e in names {
+        let data = std::fs::read(e.path()).expect("read");
+        let mut u = Unstructured::new(&data);
+        let (Ok(p), Ok(o)) = (gen::patch(&mut u), gen::options(&mut u)) else { continue };
+        let name = e.file_name().to_string_lossy().into_owned();
+        if let Some(out) = &out {
+            let patch: serde_json::Value = serde_json::from_str(&p.json).expect("patch json");
+            let f = serde_json::json!({"target": "tessellate", "find": name, "options": {
+                "tolerance": o.tolerance, "max_edge": o.max_edge, "min_angle": o.min_angle,
+                "max_triangles": o.max_triangles}, "patch": patch});
+            let _ = std::fs::write(format!("{out}/{name}.json"), f.to_string());
+        }
+        let t0 = std::time::Instant::now();
+        let r = check::tessellation(&p.json, &o);
+        let msg = match r {
+            Ok(x) => format!("{x:?}"),
+            Err(e) => e.chars().take(160).collect(),
+        };
+        println!("{name}\t{:.3} s\t{msg}", t0.elapsed().as_secs_f64());
+    }
+}

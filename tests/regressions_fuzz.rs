@@ -196,3 +196,93 @@ fn tess_loop_thinner_than_merge_distance() {
 fn tess_thin_loop_across_hole() {
     assert!(assert_meshes("tess-thin-loop-across-hole") > 0);
 }
+
+/// One test per find, each replaying its fixture (the test's name with dashes) through
+/// `check::tessellation`.
+macro_rules! replays {
+    ($($(#[$doc:meta])* $name:ident,)*) => {
+        $(
+            $(#[$doc])*
+            #[test]
+            fn $name() {
+                assert_replays(&stringify!($name).replace('_', "-"));
+            }
+        )*
+    };
+}
+
+// The `tessellate` target's first 30-minute campaign (d93cc98, fuzz/open/tessellate/ until
+// fixed; each fixture's `find` names its file). Zero 3D area (45 finds): surfaces that map a
+// part of their range, or all of it, to a point or a curve. Such triangles are left out of the
+// mesh by the rule `Mesh::check` flags them with (`mesh::ZeroArea3d`; docs/FORMAT.md
+// "Tessellation"): they cover no area of the surface and give renderers no face normal.
+replays! {
+    /// Every control point on one line (2 x 2 to 3 x 2 nets of two or three distinct points,
+    /// orders 2 to 8, with or without loops): the whole surface is a segment. Only the
+    /// triangles with an edge on a collapsed side (a pole, allowed) remain. `c1db60` and
+    /// `96c6e2` (ranges 113 ulps wide) also had loop vertices within the merge distance of each
+    /// other, merged since.
+    tess_segment_surface_0b25cd,
+    tess_segment_surface_0e0877,
+    tess_segment_surface_0f3c1c,
+    tess_segment_surface_12f568,
+    tess_segment_surface_24c8cd,
+    tess_segment_surface_262ec9,
+    tess_segment_surface_2c333a,
+    tess_segment_surface_349272,
+    tess_segment_surface_3cfa32,
+    tess_segment_surface_717c0c,
+    tess_segment_surface_74ef8c,
+    tess_segment_surface_7ee79c,
+    tess_segment_surface_8a2b69,
+    tess_segment_surface_8eb15b,
+    tess_segment_surface_951cd0,
+    tess_segment_surface_9530bf,
+    tess_segment_surface_96c6e2,
+    tess_segment_surface_9b334a,
+    tess_segment_surface_9fd876,
+    tess_segment_surface_a1abb5,
+    tess_segment_surface_a3633a,
+    tess_segment_surface_b15e34,
+    tess_segment_surface_b297b4,
+    tess_segment_surface_ba18c4,
+    tess_segment_surface_bca73e,
+    tess_segment_surface_c1db60,
+    tess_segment_surface_c25a89,
+    tess_segment_surface_c7aaa4,
+    tess_segment_surface_ca7d30,
+    tess_segment_surface_cd78ea,
+    tess_segment_surface_d36df2,
+    tess_segment_surface_d51a20,
+    tess_segment_surface_dafcef,
+    tess_segment_surface_e2e667,
+    tess_segment_surface_e39848,
+    tess_segment_surface_e420dd,
+    tess_segment_surface_e86997,
+    tess_segment_surface_f42861,
+    tess_segment_surface_f6ed1e,
+    tess_segment_surface_f9ef08,
+    /// Coincident control points (2 x 5, 12 x 7, 4 x 8 nets with 2 to 11 points repeated): a
+    /// sub-rectangle of the range maps to a point or a curve.
+    tess_coincident_control_points_1fc55b,
+    tess_coincident_control_points_49630e,
+    tess_coincident_control_points_ae65f7,
+    /// Weights from 1e-6 to 1e6 (ratio 3e10 and 1e12): a part of the range is pulled onto one
+    /// control point.
+    tess_extreme_weights_7bb2f4,
+    tess_extreme_weights_dac020,
+    /// `ZeroArea-uv`: a loop 1e-9 of the range across (3D: 1e-9 of the size, tolerance 1e-3 of
+    /// it) inside kept area: the ring of triangles around it had zero area in uv and in 3D;
+    /// left out by the same rule (they lie within 1e-12 of the size of one point).
+    tess_tiny_loop_ring_zero_area_435d5a,
+    /// `CloseVertices`: a range 5e-14 wide (113 ulps) with 20 loops, copies and loops that
+    /// touch: vertices of different loops within the merge distance (7.1e-15) of each other.
+    /// Loop vertices are now inserted with the merge-distance check (`TrimCdt::insert`).
+    tess_tiny_range_touching_loops_67b137,
+    tess_tiny_range_touching_loops_89718d,
+    /// `NormalDisagrees`: a tolerance 1000 times the patch's size (1.6e9 on 1.6e6; the
+    /// generator's 1e3 of the size): folded triangles 1e-2 of the size across were below the
+    /// fold floor (1e-4 of the tolerance) and kept. The floor is now 1e-4 of the tolerance or
+    /// the size, whichever is smaller.
+    tess_fold_under_tolerance_above_size_1293f6,
+}

@@ -388,20 +388,19 @@ impl CdtInput {
             self.edges.iter().partition(|e| e[0] >= split && e[1] >= split);
         let early = early.into_iter().map(|[a, b]| [a - split, b - split]).collect();
         let mut conflicts = Vec::new();
-        let mut cdt = Cdt::try_bulk_load_cdt(verts, early, |e| conflicts.push(e))
+        let cdt = Cdt::try_bulk_load_cdt(verts, early, |e| conflicts.push(e))
             .map_err(|e| format!("triangulation rejected a vertex: {e:?}"))?;
+        // Loop and crease vertices within the merge distance of one inserted before (a copy of
+        // a loop, loops that touch) reuse it: no two vertices closer than the merge distance.
+        let mut t = TrimCdt { cdt, scaling, eps: self.eps };
         let mut handles = Vec::with_capacity(split);
-        let mut hint = None;
+        let mut near = u32::MAX;
         for &uv in &self.verts[..split] {
-            let v = scaling.vertex(uv);
-            let h = match hint {
-                Some(h) => cdt.insert_with_hint(v, h),
-                None => cdt.insert(v),
-            }
-            .map_err(|e| format!("triangulation rejected a vertex: {e:?}"))?;
+            let h = t.insert(uv, near).ok_or("triangulation rejected a vertex")?;
             handles.push(h);
-            hint = Some(h);
+            near = h.index() as u32;
         }
+        let cdt = &mut t.cdt;
         let mut pending: Vec<[FixedVertexHandle; 2]> =
             conflicts.into_iter().map(|[a, b]| [a, b].map(FixedVertexHandle::from_index)).collect();
         for [a, b] in late {
@@ -420,7 +419,7 @@ impl CdtInput {
                 });
             }
         }
-        Ok(TrimCdt { cdt, scaling, eps: self.eps })
+        Ok(t)
     }
 }
 

@@ -53,8 +53,10 @@ mod tests;
 /// Upper bound on refinement rounds (each round inserts points into every bad neighbourhood).
 const MAX_ROUNDS: usize = 400;
 
-/// The smallest folded triangle that refinement splits, as a fraction of the tolerance (its
-/// longest 3D edge): finer folds are far below what the tolerance lets anyone see.
+/// The smallest folded triangle that refinement splits, as a fraction of the tolerance or of the
+/// surface's size when that is smaller (its longest 3D edge): finer folds are far below what the
+/// tolerance lets anyone see. (The size caps it: a tolerance 1000 times the size left folds
+/// 1e-2 of the size across.)
 const FOLD_FLOOR: f64 = 1e-4;
 
 /// What to do with a bad triangle.
@@ -518,6 +520,7 @@ impl<'a> Refiner<'a> {
             self.kept.push(tri);
             self.deviations.push(fmath::max(m.bound, m.trim));
         }
+        self.drop_flat();
         self.drop_specks();
         let mut worst = (0.0f64, DVec2::ZERO);
         for (&tri, &dev) in self.kept.iter().zip(&self.deviations) {
@@ -582,10 +585,42 @@ impl<'a> Refiner<'a> {
         }
         // Within half the tolerance of the root's point: smaller across than the tolerance.
         let half_sq = 0.25 * self.tol * self.tol;
+        let keep: Vec<bool> = (0..self.kept.len())
+            .map(|k| {
+                let part = parts[find(&mut root, self.kept[k][0])];
+                part[0] > 0.0 || !(part[1] <= half_sq)
+            })
+            .collect();
+        self.retain(&keep);
+    }
+
+    /// Leaves out the kept triangles of zero 3D area by `Mesh::check`'s rule
+    /// ([`ZeroArea3d`](crate::mesh::ZeroArea3d)) that lie within the tolerance of their longest
+    /// edge (twice the area over that edge at most the tolerance): where the surface maps a part
+    /// of the range to a point or a curve (coincident control points, a surface whose control
+    /// points are collinear). Such a triangle covers no area of the surface and gives renderers no
+    /// face normal; its neighbours meet along the same segment, so leaving it out opens no gap
+    /// wider than the tolerance (docs/FORMAT.md "Tessellation").
+    fn drop_flat(&mut self) {
+        let (ur, vr) = (self.surface.u_range(), self.surface.v_range());
+        let (lo, hi) = (DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
+        let rule = crate::mesh::ZeroArea3d::new(ur, vr, self.size);
+        let keep: Vec<bool> = (0..self.kept.len())
+            .map(|k| {
+                let (uv, _, p) = self.corners(self.kept[k]);
+                let thin =
+                    (p[1] - p[0]).cross(p[2] - p[0]).length() <= self.tol * self.longest_edge(p).0;
+                !(thin && rule.is_zero(uv.map(|x| x.clamp(lo, hi)), p))
+            })
+            .collect();
+        self.retain(&keep);
+    }
+
+    /// Keeps the kept triangles (and their deviations) whose flag in `keep` is set.
+    fn retain(&mut self, keep: &[bool]) {
         let mut n = 0;
         for k in 0..self.kept.len() {
-            let part = parts[find(&mut root, self.kept[k][0])];
-            if part[0] > 0.0 || !(part[1] <= half_sq) {
+            if keep[k] {
                 self.kept[n] = self.kept[k];
                 self.deviations[n] = self.deviations[k];
                 n += 1;
@@ -904,13 +939,13 @@ impl<'a> Refiner<'a> {
     /// Whether the triangle (3D corners `p`) is folded over: its geometric normal points away
     /// from all three vertex normals ([`Mesh::check`]'s `NormalDisagrees`; only for a 3D area
     /// that is not negligible, and only for a triangle of at least [`FOLD_FLOOR`] of the
-    /// tolerance: the splits of a fold converge onto its pole or apex, where the vertex normals
+    /// tolerance or the size: the splits of a fold converge onto its pole or apex, where the vertex normals
     /// of points near it are rounding noise once the coordinates are large (a fillet 3000 units
     /// from the origin kept splitting until the triangle budget ran out).
     fn folded(&mut self, tri: [u32; 3], p: [DVec3; 3]) -> bool {
         let g = (p[1] - p[0]).cross(p[2] - p[0]);
         let scale = (p[1] - p[0]).length().max((p[2] - p[0]).length());
-        scale >= FOLD_FLOOR * self.tol
+        scale >= FOLD_FLOOR * self.tol.min(self.size)
             && g.length() > 1e-12 * scale * scale
             && tri.iter().all(|&v| g.dot(self.vertex_normal(v)) <= 0.0)
     }
