@@ -286,3 +286,49 @@ replays! {
     /// the size, whichever is smaller.
     tess_fold_under_tolerance_above_size_1293f6,
 }
+
+/// One test per find that must replay within `secs` seconds (a debug build).
+macro_rules! replays_within {
+    ($($(#[$doc:meta])* $name:ident: $secs:expr,)*) => {
+        $(
+            $(#[$doc])*
+            #[test]
+            fn $name() {
+                let t0 = std::time::Instant::now();
+                assert_replays(&stringify!($name).replace('_', "-"));
+                let t = t0.elapsed().as_secs_f64();
+                assert!(t < $secs, "{}: {t:.2} s", stringify!($name));
+            }
+        )*
+    };
+}
+
+// The campaign's timeouts (over libFuzzer's 20 s) and slow units that tessellate, measured
+// again one at a time (docs/FORMAT.md "Work limits"): slow only under load (release CPU time in
+// each doc line; the fuzz build, with debug assertions and coverage, is about 6 times slower,
+// and it ran at nice 19 on a loaded machine). Each is refused by the budget or meshes; the work
+// grows with the budget.
+replays_within! {
+    /// `timeout-a7c9a1`: a tolerance of 1e-9 of the size, TooManyTriangles at the budget of
+    /// 15,608 (1.1 s CPU release, 6.1 s in the fuzz build; 19 s in a debug build, so it runs
+    /// under `cargo test --release` only).
+    #[cfg_attr(debug_assertions, ignore = "19 s in a debug build: cargo test --release")]
+    tess_tolerance_1e_9_refused_by_budget_a7c9a1: 20.0,
+    /// `timeout-f1fa68` and `slow-unit-f1fa68` (the same input): max edge 1.8e-2 of the size,
+    /// TooManyTriangles at 17,492 (0.13 s).
+    tess_max_edge_refused_by_budget_f1fa68: 15.0,
+    /// `timeout-f93cd0`: max edge 1e-3 of the size, TooManyTriangles at 6332 (0.16 s, 1.0 s in
+    /// the fuzz build).
+    tess_max_edge_1e_3_refused_by_budget_f93cd0: 15.0,
+    /// `slow-unit-f9ff66`: the same patch and options as `f93cd0` (0.16 s).
+    tess_max_edge_1e_3_refused_by_budget_f9ff66: 15.0,
+    /// `slow-unit-1cf594`: 20 loops, max edge 1.3e-2 of the size, TooManyTriangles (0.01 s).
+    tess_max_edge_refused_by_budget_1cf594: 15.0,
+    /// `slow-unit-236b95`: a rational 8 x 8, tolerance 16 times the size, TooManyTriangles at
+    /// 16,367 (0.12 s).
+    tess_rational_8x8_budget_at_tolerance_16x_size_236b95: 15.0,
+    /// `slow-unit-33d02b`: a tolerance of 1e-4 of the size, TooManyTriangles at 17,265 (0.06 s).
+    tess_tolerance_1e_4_refused_by_budget_33d02b: 15.0,
+    /// `slow-unit-673403`: 36 loops, 6008 triangles (0.02 s).
+    tess_36_loops_meshes_673403: 15.0,
+}
