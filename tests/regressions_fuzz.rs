@@ -98,11 +98,10 @@ fn diagram_fill_tolerance_2e_14_of_size() {
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
 /// point, 31 trim control points in all): the exact self-crossing test (`validate::loops`)
-/// halves the touching pieces to floating-point flatness, 0.78 s CPU in a release build (a loop
-/// of 10^6 segments takes ~0.5 s); this debug test took 180 s (wall, load 20). Handed to arch
-/// (validate/loops.rs); bounded at 1 s.
+/// kept a flat piece whole while halving its neighbour, so the flat piece's box held every half
+/// down to floating-point flatness: 0.78 s CPU in a release build, 180 s in this debug test
+/// (load 20). Flat pieces are halved too now: 0.01 s.
 #[test]
-#[ignore = "open find, slow validation, handed to arch: run with --ignored"]
 fn validate_collapsed_cubic_spans_slow() {
     let t0 = std::time::Instant::now();
     assert_replays("validate-collapsed-cubic-spans-slow");
@@ -287,7 +286,8 @@ replays! {
     tess_fold_under_tolerance_above_size_1293f6,
 }
 
-/// One test per find that must replay within `secs` seconds (a debug build).
+/// One test per find that must replay within `secs` seconds (wall time of a debug build, with
+/// room for a loaded machine: the bound catches unbounded work, not a slowdown).
 macro_rules! replays_within {
     ($($(#[$doc:meta])* $name:ident: $secs:expr,)*) => {
         $(
@@ -316,19 +316,35 @@ replays_within! {
     tess_tolerance_1e_9_refused_by_budget_a7c9a1: 20.0,
     /// `timeout-f1fa68` and `slow-unit-f1fa68` (the same input): max edge 1.8e-2 of the size,
     /// TooManyTriangles at 17,492 (0.13 s).
-    tess_max_edge_refused_by_budget_f1fa68: 15.0,
+    tess_max_edge_refused_by_budget_f1fa68: 60.0,
     /// `timeout-f93cd0`: max edge 1e-3 of the size, TooManyTriangles at 6332 (0.16 s, 1.0 s in
     /// the fuzz build).
-    tess_max_edge_1e_3_refused_by_budget_f93cd0: 15.0,
+    tess_max_edge_1e_3_refused_by_budget_f93cd0: 60.0,
     /// `slow-unit-f9ff66`: the same patch and options as `f93cd0` (0.16 s).
-    tess_max_edge_1e_3_refused_by_budget_f9ff66: 15.0,
+    tess_max_edge_1e_3_refused_by_budget_f9ff66: 60.0,
     /// `slow-unit-1cf594`: 20 loops, max edge 1.3e-2 of the size, TooManyTriangles (0.01 s).
-    tess_max_edge_refused_by_budget_1cf594: 15.0,
+    tess_max_edge_refused_by_budget_1cf594: 60.0,
     /// `slow-unit-236b95`: a rational 8 x 8, tolerance 16 times the size, TooManyTriangles at
     /// 16,367 (0.12 s).
-    tess_rational_8x8_budget_at_tolerance_16x_size_236b95: 15.0,
+    tess_rational_8x8_budget_at_tolerance_16x_size_236b95: 60.0,
     /// `slow-unit-33d02b`: a tolerance of 1e-4 of the size, TooManyTriangles at 17,265 (0.06 s).
-    tess_tolerance_1e_4_refused_by_budget_33d02b: 15.0,
+    tess_tolerance_1e_4_refused_by_budget_33d02b: 60.0,
     /// `slow-unit-673403`: 36 loops, 6008 triangles (0.02 s).
-    tess_36_loops_meshes_673403: 15.0,
+    tess_36_loops_meshes_673403: 60.0,
+}
+
+// The campaign's other five slow units: invalid patches whose loops have collapsed spans (runs
+// of three to eight equal control points in cubics and quadratics); validation took 0.65 to
+// 1.8 s CPU in a release build (the self-crossing test, see `validate_collapsed_cubic_spans_slow`).
+replays_within! {
+    /// `slow-unit-015278`: 20 loops, eleven curves with collapsed spans (1.2 s).
+    validate_collapsed_spans_015278: 2.0,
+    /// `slow-unit-2c84b5`: 15 loops, two cubics with three equal points (0.87 s).
+    validate_collapsed_spans_2c84b5: 2.0,
+    /// `slow-unit-9105a8`: 3 loops, two cubics with four equal points (1.8 s).
+    validate_collapsed_spans_9105a8: 2.0,
+    /// `slow-unit-f757ef`: the patch of `015278` (other trailing bytes; 0.98 s).
+    validate_collapsed_spans_f757ef: 2.0,
+    /// `slow-unit-f8f011`: 13 loops, three curves with collapsed spans (0.65 s).
+    validate_collapsed_spans_f8f011: 2.0,
 }

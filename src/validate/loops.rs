@@ -333,15 +333,11 @@ fn crossing(a: &Piece, b: &Piece, joint: Option<DVec2>, ctx: &Ctx, depth: u32) -
     if (fa && fb) || depth >= MAX_DEPTH {
         return chord_crossing(a, b, joint, ctx);
     }
-    let halves = |p: &Piece, flat: bool| -> Vec<Piece> {
-        if flat {
-            vec![p.clone()]
-        } else {
-            let (l, r) = p.split();
-            vec![l, r]
-        }
-    };
-    let (ha, hb) = (halves(a, fa), halves(b, fb));
+    // Both are halved, a flat one too: kept whole, a long diagonal chord's box would hold
+    // every half of the other piece down to its flatness (10^7 halves for a cubic beside a
+    // straight span 6e7 long; issue #18's collapsed cubic spans).
+    let (ha, hb) = (a.split(), b.split());
+    let (ha, hb) = ([ha.0, ha.1], [hb.0, hb.1]);
     for (ia, x) in ha.iter().enumerate() {
         for (ib, y) in hb.iter().enumerate() {
             // The joint stays with a's last part and b's first part.
