@@ -11,7 +11,9 @@
 //!    tolerance of the surface ([`refine`](self));
 //! 5. the kept triangles become the mesh, with exact surface points and normals; a kept
 //!    component smaller across than the tolerance whose triangles have zero 3D area on average
-//!    (by [`Mesh::check`]: a speck below the mesh's resolution) is left out.
+//!    (by [`Mesh::check`]: a speck below the mesh's resolution) is left out, and so is every
+//!    triangle of zero 3D area by `Mesh::check`'s rule that lies within the tolerance of its
+//!    longest edge (where the surface maps a part of the range to a point or a curve).
 //!
 //! # Tolerance
 //! The tolerance is **absolute, in model units** (docs/FORMAT.md D7): the largest allowed distance
