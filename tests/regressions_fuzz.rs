@@ -279,6 +279,11 @@ replays! {
     /// Loop vertices are now inserted with the merge-distance check (`TrimCdt::insert`).
     tess_tiny_range_touching_loops_67b137,
     tess_tiny_range_touching_loops_89718d,
+    /// `ZeroArea-uv`: seven copies of a loop crossing another at the same two points (a 0.5 x
+    /// 0.5 range): each copy re-added the crossing constraint after the first had split it, and
+    /// every such split left a vertex an ulp from the first (CloseVertices, then degenerate and
+    /// zero-uv-area triangles between them). A crossing constraint is now added once.
+    tess_repeated_crossing_constraints_02d565,
     /// `NormalDisagrees`: a tolerance 1000 times the patch's size (1.6e9 on 1.6e6; the
     /// generator's 1e3 of the size): folded triangles 1e-2 of the size across were below the
     /// fold floor (1e-4 of the tolerance) and kept. The floor is now 1e-4 of the tolerance or

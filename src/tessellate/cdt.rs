@@ -410,6 +410,14 @@ impl CdtInput {
             }
         }
         // Constraints crossing earlier ones (loops that cross each other): split at crossings.
+        // Each once: a copy of a loop repeats its constraints, and adding one again after it was
+        // split re-splits it near the first crossing, a vertex an ulp away from it. (The map is
+        // refinement's edge-midpoint map type, so its code is shared: the .wasm budget.)
+        let mut seen: super::refine::EdgeMap<glam::DVec3> = Default::default();
+        let key = |[a, b]: [FixedVertexHandle; 2]| {
+            super::refine::edge_key(a.index() as u32, b.index() as u32)
+        };
+        pending.retain(|&e| seen.insert(key(e), glam::DVec3::ZERO).is_none());
         for [a, b] in pending {
             if a != b {
                 cdt.add_constraint_and_split(a, b, |p| TrimVertex {

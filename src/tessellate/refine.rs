@@ -319,6 +319,9 @@ impl std::hash::Hasher for FastHasher {
 
 type BuildFast = std::hash::BuildHasherDefault<FastHasher>;
 
+/// A map keyed by [`edge_key`].
+pub(super) type EdgeMap<V> = HashMap<u64, V, BuildFast>;
+
 /// A face's vertex indices (CCW) and the constraint flags of its edges `v0v1, v1v2, v2v0`.
 fn face_info(
     t: &TrimCdt,
@@ -340,7 +343,7 @@ fn face_exists(t: &TrimCdt, tri: [u32; 3]) -> bool {
 }
 
 /// The key of the undirected edge `a b` (smaller index first).
-fn edge_key(a: u32, b: u32) -> u64 {
+pub(super) fn edge_key(a: u32, b: u32) -> u64 {
     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
     ((lo as u64) << 32) | hi as u64
 }
