@@ -98,11 +98,10 @@ fn diagram_fill_tolerance_2e_14_of_size() {
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
 /// point, 31 trim control points in all): the exact self-crossing test (`validate::loops`)
-/// halves the touching pieces to floating-point flatness, 0.78 s CPU in a release build (a loop
-/// of 10^6 segments takes ~0.5 s); this debug test took 180 s (wall, load 20). Handed to arch
-/// (validate/loops.rs); bounded at 1 s.
+/// kept a flat piece whole while halving its neighbour, so the flat piece's box held every half
+/// down to floating-point flatness: 0.78 s CPU in a release build, 180 s in this debug test
+/// (load 20). Flat pieces are halved too now: 0.01 s.
 #[test]
-#[ignore = "open find, slow validation, handed to arch: run with --ignored"]
 fn validate_collapsed_cubic_spans_slow() {
     let t0 = std::time::Instant::now();
     assert_replays("validate-collapsed-cubic-spans-slow");
@@ -195,4 +194,162 @@ fn tess_loop_thinner_than_merge_distance() {
 #[test]
 fn tess_thin_loop_across_hole() {
     assert!(assert_meshes("tess-thin-loop-across-hole") > 0);
+}
+
+/// One test per find, each replaying its fixture (the test's name with dashes) through
+/// `check::tessellation`.
+macro_rules! replays {
+    ($($(#[$doc:meta])* $name:ident,)*) => {
+        $(
+            $(#[$doc])*
+            #[test]
+            fn $name() {
+                assert_replays(&stringify!($name).replace('_', "-"));
+            }
+        )*
+    };
+}
+
+// The `tessellate` target's first 30-minute campaign (d93cc98, fuzz/open/tessellate/ until
+// fixed; each fixture's `find` names its file). Zero 3D area (45 finds): surfaces that map a
+// part of their range, or all of it, to a point or a curve. Such triangles are left out of the
+// mesh by the rule `Mesh::check` flags them with (`mesh::ZeroArea3d`; docs/FORMAT.md
+// "Tessellation"): they cover no area of the surface and give renderers no face normal.
+replays! {
+    /// Every control point on one line (2 x 2 to 3 x 2 nets of two or three distinct points,
+    /// orders 2 to 8, with or without loops): the whole surface is a segment. Only the
+    /// triangles with an edge on a collapsed side (a pole, allowed) remain. `c1db60` and
+    /// `96c6e2` (ranges 113 ulps wide) also had loop vertices within the merge distance of each
+    /// other, merged since.
+    tess_segment_surface_0b25cd,
+    tess_segment_surface_0e0877,
+    tess_segment_surface_0f3c1c,
+    tess_segment_surface_12f568,
+    tess_segment_surface_24c8cd,
+    tess_segment_surface_262ec9,
+    tess_segment_surface_2c333a,
+    tess_segment_surface_349272,
+    tess_segment_surface_3cfa32,
+    tess_segment_surface_717c0c,
+    tess_segment_surface_74ef8c,
+    tess_segment_surface_7ee79c,
+    tess_segment_surface_8a2b69,
+    tess_segment_surface_8eb15b,
+    tess_segment_surface_951cd0,
+    tess_segment_surface_9530bf,
+    tess_segment_surface_96c6e2,
+    tess_segment_surface_9b334a,
+    tess_segment_surface_9fd876,
+    tess_segment_surface_a1abb5,
+    tess_segment_surface_a3633a,
+    tess_segment_surface_b15e34,
+    tess_segment_surface_b297b4,
+    tess_segment_surface_ba18c4,
+    tess_segment_surface_bca73e,
+    tess_segment_surface_c1db60,
+    tess_segment_surface_c25a89,
+    tess_segment_surface_c7aaa4,
+    tess_segment_surface_ca7d30,
+    tess_segment_surface_cd78ea,
+    tess_segment_surface_d36df2,
+    tess_segment_surface_d51a20,
+    tess_segment_surface_dafcef,
+    tess_segment_surface_e2e667,
+    tess_segment_surface_e39848,
+    tess_segment_surface_e420dd,
+    tess_segment_surface_e86997,
+    tess_segment_surface_f42861,
+    tess_segment_surface_f6ed1e,
+    tess_segment_surface_f9ef08,
+    /// Coincident control points (2 x 5, 12 x 7, 4 x 8 nets with 2 to 11 points repeated): a
+    /// sub-rectangle of the range maps to a point or a curve.
+    tess_coincident_control_points_1fc55b,
+    tess_coincident_control_points_49630e,
+    tess_coincident_control_points_ae65f7,
+    /// Weights from 1e-6 to 1e6 (ratio 3e10 and 1e12): a part of the range is pulled onto one
+    /// control point.
+    tess_extreme_weights_7bb2f4,
+    tess_extreme_weights_dac020,
+    /// `ZeroArea-uv`: a loop 1e-9 of the range across (3D: 1e-9 of the size, tolerance 1e-3 of
+    /// it) inside kept area: the ring of triangles around it had zero area in uv and in 3D;
+    /// left out by the same rule (they lie within 1e-12 of the size of one point).
+    tess_tiny_loop_ring_zero_area_435d5a,
+    /// `CloseVertices`: a range 5e-14 wide (113 ulps) with 20 loops, copies and loops that
+    /// touch: vertices of different loops within the merge distance (7.1e-15) of each other.
+    /// Loop vertices are now inserted with the merge-distance check (`TrimCdt::insert`).
+    tess_tiny_range_touching_loops_67b137,
+    tess_tiny_range_touching_loops_89718d,
+    /// `ZeroArea-uv`: seven copies of a loop crossing another at the same two points (a 0.5 x
+    /// 0.5 range): each copy re-added the crossing constraint after the first had split it, and
+    /// every such split left a vertex an ulp from the first (CloseVertices, then degenerate and
+    /// zero-uv-area triangles between them). A crossing constraint is now added once.
+    tess_repeated_crossing_constraints_02d565,
+    /// `NormalDisagrees`: a tolerance 1000 times the patch's size (1.6e9 on 1.6e6; the
+    /// generator's 1e3 of the size): folded triangles 1e-2 of the size across were below the
+    /// fold floor (1e-4 of the tolerance) and kept. The floor is now 1e-4 of the tolerance or
+    /// the size, whichever is smaller.
+    tess_fold_under_tolerance_above_size_1293f6,
+}
+
+/// One test per find that must replay within `secs` seconds (wall time of a debug build, with
+/// room for a loaded machine: the bound catches unbounded work, not a slowdown).
+macro_rules! replays_within {
+    ($($(#[$doc:meta])* $name:ident: $secs:expr,)*) => {
+        $(
+            $(#[$doc])*
+            #[test]
+            fn $name() {
+                let t0 = std::time::Instant::now();
+                assert_replays(&stringify!($name).replace('_', "-"));
+                let t = t0.elapsed().as_secs_f64();
+                assert!(t < $secs, "{}: {t:.2} s", stringify!($name));
+            }
+        )*
+    };
+}
+
+// The campaign's timeouts (over libFuzzer's 20 s) and slow units that tessellate, measured
+// again one at a time (docs/FORMAT.md "Work limits"): slow only under load (release CPU time in
+// each doc line; the fuzz build, with debug assertions and coverage, is about 6 times slower,
+// and it ran at nice 19 on a loaded machine). Each is refused by the budget or meshes; the work
+// grows with the budget.
+replays_within! {
+    /// `timeout-a7c9a1`: a tolerance of 1e-9 of the size, TooManyTriangles at the budget of
+    /// 15,608 (1.1 s CPU release, 6.1 s in the fuzz build; 19 s in a debug build, so it runs
+    /// under `cargo test --release` only).
+    #[cfg_attr(debug_assertions, ignore = "19 s in a debug build: cargo test --release")]
+    tess_tolerance_1e_9_refused_by_budget_a7c9a1: 20.0,
+    /// `timeout-f1fa68` and `slow-unit-f1fa68` (the same input): max edge 1.8e-2 of the size,
+    /// TooManyTriangles at 17,492 (0.13 s).
+    tess_max_edge_refused_by_budget_f1fa68: 60.0,
+    /// `timeout-f93cd0`: max edge 1e-3 of the size, TooManyTriangles at 6332 (0.16 s, 1.0 s in
+    /// the fuzz build).
+    tess_max_edge_1e_3_refused_by_budget_f93cd0: 60.0,
+    /// `slow-unit-f9ff66`: the same patch and options as `f93cd0` (0.16 s).
+    tess_max_edge_1e_3_refused_by_budget_f9ff66: 60.0,
+    /// `slow-unit-1cf594`: 20 loops, max edge 1.3e-2 of the size, TooManyTriangles (0.01 s).
+    tess_max_edge_refused_by_budget_1cf594: 60.0,
+    /// `slow-unit-236b95`: a rational 8 x 8, tolerance 16 times the size, TooManyTriangles at
+    /// 16,367 (0.12 s).
+    tess_rational_8x8_budget_at_tolerance_16x_size_236b95: 60.0,
+    /// `slow-unit-33d02b`: a tolerance of 1e-4 of the size, TooManyTriangles at 17,265 (0.06 s).
+    tess_tolerance_1e_4_refused_by_budget_33d02b: 60.0,
+    /// `slow-unit-673403`: 36 loops, 6008 triangles (0.02 s).
+    tess_36_loops_meshes_673403: 60.0,
+}
+
+// The campaign's other five slow units: invalid patches whose loops have collapsed spans (runs
+// of three to eight equal control points in cubics and quadratics); validation took 0.65 to
+// 1.8 s CPU in a release build (the self-crossing test, see `validate_collapsed_cubic_spans_slow`).
+replays_within! {
+    /// `slow-unit-015278`: 20 loops, eleven curves with collapsed spans (1.2 s).
+    validate_collapsed_spans_015278: 2.0,
+    /// `slow-unit-2c84b5`: 15 loops, two cubics with three equal points (0.87 s).
+    validate_collapsed_spans_2c84b5: 2.0,
+    /// `slow-unit-9105a8`: 3 loops, two cubics with four equal points (1.8 s).
+    validate_collapsed_spans_9105a8: 2.0,
+    /// `slow-unit-f757ef`: the patch of `015278` (other trailing bytes; 0.98 s).
+    validate_collapsed_spans_f757ef: 2.0,
+    /// `slow-unit-f8f011`: 13 loops, three curves with collapsed spans (0.65 s).
+    validate_collapsed_spans_f8f011: 2.0,
 }
