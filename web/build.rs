@@ -1,26 +1,26 @@
-//! Bundles every `examples/patches/*.json` into the editor's examples menu, and every
-//! `examples/scenes/*.json` into its scenes.
+//! Bundles every `examples/patches/*.json` into the editor's examples menu, and every scene of
+//! `examples/scenes/` (JSON, nsi, RIB, OBJ, USD `.usda`) into its scenes.
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap()).join("..");
     let mut src = String::new();
-    for (konst, what, dir) in [
-        ("EXAMPLES", "example", "examples/patches"),
-        ("SCENE_EXAMPLES", "example scene", "examples/scenes"),
+    for (konst, what, dir, exts) in [
+        ("EXAMPLES", "example", "examples/patches", &["json"][..]),
+        ("SCENE_EXAMPLES", "example scene", "examples/scenes", &["json", "nsi", "rib", "obj", "usda"]),
     ] {
         let dir = root.join(dir);
         println!("cargo:rerun-if-changed={}", dir.display());
         let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
             .map(|rd| {
                 rd.filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                    .filter(|p| p.extension().is_some_and(|x| exts.iter().any(|e| x == *e)))
                     .collect()
             })
             .unwrap_or_default();
         names.sort();
-        writeln!(src, "/// Every bundled {what}: (file name, JSON text).").unwrap();
+        writeln!(src, "/// Every bundled {what}: (file name, text).").unwrap();
         writeln!(src, "pub const {konst}: &[(&str, &str)] = &[").unwrap();
         for p in &names {
             println!("cargo:rerun-if-changed={}", p.display());

@@ -155,7 +155,21 @@ async function openFile(file) {
     check(inputs > 0, `File > Open JSON… created an <input type=file> (${inputs}; no chooser event)`);
     if (inputs > 0) await page.locator('input[type=file]').last().setInputFiles(file);
   }
-  for (let i = 0; i < 100 && (await state()).status !== `opened ${name}`; i++) await frames(1);
+  // A patch file says `opened NAME`, a scene `opened NAME: N patches`.
+  for (let i = 0; i < 100 && !((await state()).status ?? '').startsWith(`opened ${name}`); i++) await frames(1);
+  await frames(3);
+}
+// Drops a file on the page's canvas (a DataTransfer holding it), as a drag from the desktop does.
+async function dropFile(file) {
+  const name = path.basename(file);
+  const text = fs.readFileSync(file, 'utf8');
+  const dt = await page.evaluateHandle(([n, t]) => {
+    const d = new DataTransfer();
+    d.items.add(new File([t], n, { type: 'text/plain' }));
+    return d;
+  }, [name, text]);
+  for (const type of ['dragenter', 'dragover', 'drop']) await page.dispatchEvent('canvas', type, { dataTransfer: dt });
+  for (let i = 0; i < 100 && !((await state()).status ?? '').startsWith(`opened ${name}`); i++) await frames(1);
   await frames(3);
 }
 async function selectShading(mode) {
@@ -332,6 +346,135 @@ async function openSceneExample(name) {
   await page.mouse.move(2, 890);
   await frames(4);
 }
+// ---- the examples menu, then the drag's per-edit figures (web/README.md "Frame and per-edit
+// figures"; E2E_ONLY=drag runs these alone) ----
+async function exampleDragChecks() {
+  let s = await state();
+  // ---- the examples menu: pick the bundled 10x10 bicubic with 3 trim loops ----
+  const exName = 'trimmed-10x10-3loops.json';
+  const exText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', exName), 'utf8'));
+  const beforeEx = await shot('10-before-example.png');
+  const rev0 = s.revision;
+  // egui drops a click whose press and release are more than 0.8 s apart in its frames (a
+  // heavily loaded machine): pick the item again if nothing happened.
+  for (let attempt = 0; attempt < 3 && (await state()).revision === rev0; attempt++) {
+    await page.mouse.click(...center(await openMenu('menu_examples', `example_${exName}`)));
+    for (let i = 0; i < 20 && (await state()).revision === rev0; i++) await frames(1);
+  }
+  await waitFor((r) => window.__nurbsEditor.revision > r, 'the example to load', 30000, rev0) && await frames(3);
+  s = await state();
+  const exPts = exText.P.length / 3;
+  check(s.valid && s.points.length === exPts && s.senses.length === exText['trimcurves.sense'].length
+    && Math.abs(s.points[11][2] - exText.P[35]) < 1e-12,
+  `Examples menu loaded ${exName} (${s.points.length} points, ${s.senses.length} loops, ${s.triangles} triangles)`);
+  const imgEx = await shot('11-example-10x10-3loops.png');
+  const chEx = changedShare(beforeEx, imgEx, s.rects.diagram);
+  check(chEx > 0.05, `the diagram changed after picking the example (${(100 * chEx).toFixed(1)}% of pixels)`);
+
+  // ---- performance: drag a control point of that example at the default tolerance; the page
+  // samples the app's published timings on every animation frame ----
+  if (s.toleranceRel !== 1e-3) {
+    await page.mouse.click(...center(s.rects.tolerance_default));
+    await frames(2);
+  }
+  s = await state();
+  const hp = s.handles3d.find((h) => h[0] === 44) ?? s.handles3d[40];
+  // The main thread's animation frames from Chromium's trace: wall time (dur) and the thread's
+  // CPU time (tdur), which other processes on the machine do not inflate.
+  const cdp = await context.newCDPSession(page);
+  const traceEvents = [];
+  cdp.on('Tracing.dataCollected', (d) => traceEvents.push(...d.value));
+  await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline', transferMode: 'ReportEvents' });
+  await page.evaluate(() => {
+    window.__samples = [];
+    let last = -1;
+    const tick = (t) => {
+      if (!window.__samples) return;
+      const e = window.__nurbsEditor;
+      if (e && e.frame !== last) {
+        last = e.frame;
+        window.__samples.push({ t, frame: e.frame, remeshCount: e.remeshCount, ...e.timings });
+      }
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  await page.mouse.move(hp[1], hp[2]);
+  await page.mouse.down();
+  for (let i = 1; i <= 60; i++) {
+    await page.mouse.move(hp[1] + (i % 20) * 1.5, hp[2] - (i % 20) * 2.5);
+    await page.waitForTimeout(16);
+  }
+  await page.mouse.up();
+  const traced = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
+  await cdp.send('Tracing.end');
+  await traced;
+  await cdp.detach();
+  await frames(3);
+  const samples = await page.evaluate(() => { const s = window.__samples; window.__samples = null; return s; });
+  // eframe paints in requestAnimationFrame; the sampling tick above is a few microseconds.
+  const rafs = traceEvents.filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && e.dur >= 300);
+  const rafWall = rafs.map((e) => e.dur / 1000), rafCpu = rafs.map((e) => (e.tdur ?? e.dur) / 1000);
+  s = await state();
+  // Frames that re-meshed; a frame's full CPU time is reported by eframe in the next frame.
+  const remeshed = [], cpu = [], intervals = [];
+  for (let i = 1; i < samples.length; i++) {
+    if (samples[i].remeshCount !== samples[i - 1].remeshCount) {
+      remeshed.push(samples[i]);
+      if (i + 1 < samples.length && samples[i + 1].frame === samples[i].frame + 1) cpu.push(samples[i + 1].cpu_frame);
+      intervals.push(samples[i].t - samples[i - 1].t);
+    }
+  }
+  check(remeshed.length >= 10, `the drag re-meshed in ${remeshed.length} frames (${s.triangles} triangles)`);
+  const fig = (name, xs) => `${name} median ${med(xs).toFixed(2)} ms, p95 ${p95(xs).toFixed(2)} ms`;
+  if (remeshed.length) {
+    const col = (k) => remeshed.map((x) => x[k]);
+    console.log(`     ${exName}, default tolerance, ${s.triangles} triangles, ${remeshed.length} re-meshing frames while dragging P44:`);
+    console.log(`       ${fig('validate', col('validate'))}; ${fig('tessellate', col('tessellate'))}; ${fig('isoparms', col('isoparms'))}; ${fig('buffers', col('buffers'))}`);
+    console.log(`       ${fig('re-mesh', col('remesh'))}; ${fig('scene', col('scene'))}; ${fig('panels', col('panels'))}; ${fig('views', col('views'))}; ${fig('publish', col('publish'))}`);
+    console.log(`       ${fig('UI pass', col('ui'))}; ${fig('frame CPU (eframe, incl. paint)', cpu.length ? cpu : [0])}; ${fig('interval since the previous frame', intervals)}`);
+    console.log(`       animation frames of the drag (Chromium trace, main thread, ${rafs.length} frames): ${fig('wall', rafWall.length ? rafWall : [0])}; ${fig('thread CPU', rafCpu.length ? rafCpu : [0])}`);
+    console.log(`       [headless Chromium, WebGL on SwiftShader, load ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}; the target is p95 <= 16 ms; asserted: thread-CPU p95 <= ${FRAME_P95_BOUND} ms]`);
+    check(rafCpu.length >= 10 && p95(rafCpu) <= FRAME_P95_BOUND, `drag frames: thread CPU p95 ${rafCpu.length ? p95(rafCpu).toFixed(2) : '-'} ms <= ${FRAME_P95_BOUND} ms (median ${rafCpu.length ? med(rafCpu).toFixed(2) : '-'} ms)`);
+    fs.writeFileSync(path.join(artifacts, 'drag-timings.json'), JSON.stringify({ example: exName, triangles: s.triangles, load: os.loadavg(), samples, rafWall, rafCpu }, null, 1));
+  }
+  await shot('12-example-after-drag.png');
+}
+// ---- RIB, OBJ and USD scenes (#16 item 6, #19 item 1): opened by extension through File > Open
+// and by a drop, their patches listed; saved in another format through the core's writers ----
+async function sceneFormatChecks() {
+  const dir = path.join(repo, 'examples', 'scenes');
+  // tests/scene_gallery.rs: gallery.* is one scene, the same named patches in every format.
+  const names = JSON.parse(fs.readFileSync(path.join(dir, 'gallery.json'), 'utf8')).patches.map((p) => p.name);
+  const listed = async (file, format) => {
+    for (let i = 0; i < 50 && (await state()).sceneFormat !== format; i++) await frames(1);
+    const s = await state();
+    check(s.sceneFormat === format && JSON.stringify((s.scenePatches ?? []).map((p) => p.name)) === JSON.stringify(names)
+      && s.scenePatches.every((p) => p.valid && p.triangles > 0) && s.status === `opened ${file}: ${names.length} patches`,
+    `${file} lists its ${names.length} patches (${s.sceneFormat}; ${(s.scenePatches ?? []).map((p) => `${p.name}: ${p.valid ? 'valid' : 'invalid'}, ${p.triangles}`).join('; ')}; "${s.status}")`);
+    return s;
+  };
+  await openFile(path.join(dir, 'gallery.rib'));
+  await listed('gallery.rib', 'rib');
+  await shot('40-scene-rib.png');
+  // Save as USD: the core's writer, under the scene's name with the format's extension.
+  const saveRect = await stableRect('scene_save_usda');
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.mouse.click(...center(saveRect))]);
+  const usda = fs.readFileSync(await dl.path(), 'utf8');
+  const prims = (usda.match(/def NurbsPatch /g) ?? []).length;
+  let s = await state();
+  check(dl.suggestedFilename() === 'gallery.usda' && usda.startsWith('#usda 1.0') && prims === names.length
+    && s.sceneSaved?.file === 'gallery.usda' && s.sceneSaved.warnings.length === 0,
+  `Save as usda downloaded ${dl.suggestedFilename()} with ${prims} NurbsPatch prims (warnings ${JSON.stringify(s.sceneSaved?.warnings)})`);
+  // The USD file dropped on the page opens as the same scene.
+  const dropped = path.join(artifacts, 'gallery.usda');
+  fs.writeFileSync(dropped, usda);
+  await dropFile(dropped);
+  await listed('gallery.usda', 'usda');
+  await dropFile(path.join(dir, 'gallery.obj'));
+  await listed('gallery.obj', 'obj');
+  await shot('41-scene-obj-dropped.png');
+}
 async function modelViewChecks() {
   // The bundled closed model: welded, no open edge, every patch in it.
   const closed = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'scenes', 'capsule_cylinder.json'), 'utf8'));
@@ -426,6 +569,16 @@ try {
   if (process.env.E2E_ONLY === 'model') {
     // A quick run of the model view's checks alone (E2E_ONLY=model node editor.test.mjs).
     await modelViewChecks();
+    throw new SkipRest();
+  }
+  if (process.env.E2E_ONLY === 'drag') {
+    // The drag's frame and per-edit figures alone (E2E_ONLY=drag node editor.test.mjs).
+    await exampleDragChecks();
+    throw new SkipRest();
+  }
+  if (process.env.E2E_ONLY === 'formats') {
+    // The RIB/OBJ/USD scene checks alone (E2E_ONLY=formats node editor.test.mjs).
+    await sceneFormatChecks();
     throw new SkipRest();
   }
   check(s.valid === true, 'the bundled example is valid');
@@ -543,95 +696,7 @@ try {
   check(Math.hypot(...[0, 1, 2].map((c) => s.points[hk[0]][c] - p44[c])) > 1e-3 && s.valid, `dragged point ${hk[0]} of the built 10x10 patch`);
   await shot('08-10x10-after-drag.png');
 
-  // ---- the examples menu: pick the bundled 10x10 bicubic with 3 trim loops ----
-  const exName = 'trimmed-10x10-3loops.json';
-  const exText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', exName), 'utf8'));
-  const beforeEx = await shot('10-before-example.png');
-  const rev0 = s.revision;
-  // egui drops a click whose press and release are more than 0.8 s apart in its frames (a
-  // heavily loaded machine): pick the item again if nothing happened.
-  for (let attempt = 0; attempt < 3 && (await state()).revision === rev0; attempt++) {
-    await page.mouse.click(...center(await openMenu('menu_examples', `example_${exName}`)));
-    for (let i = 0; i < 20 && (await state()).revision === rev0; i++) await frames(1);
-  }
-  await waitFor((r) => window.__nurbsEditor.revision > r, 'the example to load', 30000, rev0) && await frames(3);
-  s = await state();
-  const exPts = exText.P.length / 3;
-  check(s.valid && s.points.length === exPts && s.senses.length === exText['trimcurves.sense'].length
-    && Math.abs(s.points[11][2] - exText.P[35]) < 1e-12,
-  `Examples menu loaded ${exName} (${s.points.length} points, ${s.senses.length} loops, ${s.triangles} triangles)`);
-  const imgEx = await shot('11-example-10x10-3loops.png');
-  const chEx = changedShare(beforeEx, imgEx, s.rects.diagram);
-  check(chEx > 0.05, `the diagram changed after picking the example (${(100 * chEx).toFixed(1)}% of pixels)`);
-
-  // ---- performance: drag a control point of that example at the default tolerance; the page
-  // samples the app's published timings on every animation frame ----
-  if (s.toleranceRel !== 1e-3) {
-    await page.mouse.click(...center(s.rects.tolerance_default));
-    await frames(2);
-  }
-  s = await state();
-  const hp = s.handles3d.find((h) => h[0] === 44) ?? s.handles3d[40];
-  // The main thread's animation frames from Chromium's trace: wall time (dur) and the thread's
-  // CPU time (tdur), which other processes on the machine do not inflate.
-  const cdp = await context.newCDPSession(page);
-  const traceEvents = [];
-  cdp.on('Tracing.dataCollected', (d) => traceEvents.push(...d.value));
-  await cdp.send('Tracing.start', { categories: 'devtools.timeline,disabled-by-default-devtools.timeline', transferMode: 'ReportEvents' });
-  await page.evaluate(() => {
-    window.__samples = [];
-    let last = -1;
-    const tick = (t) => {
-      if (!window.__samples) return;
-      const e = window.__nurbsEditor;
-      if (e && e.frame !== last) {
-        last = e.frame;
-        window.__samples.push({ t, frame: e.frame, remeshCount: e.remeshCount, ...e.timings });
-      }
-      requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
-  await page.mouse.move(hp[1], hp[2]);
-  await page.mouse.down();
-  for (let i = 1; i <= 60; i++) {
-    await page.mouse.move(hp[1] + (i % 20) * 1.5, hp[2] - (i % 20) * 2.5);
-    await page.waitForTimeout(16);
-  }
-  await page.mouse.up();
-  const traced = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
-  await cdp.send('Tracing.end');
-  await traced;
-  await cdp.detach();
-  await frames(3);
-  const samples = await page.evaluate(() => { const s = window.__samples; window.__samples = null; return s; });
-  // eframe paints in requestAnimationFrame; the sampling tick above is a few microseconds.
-  const rafs = traceEvents.filter((e) => e.name === 'FireAnimationFrame' && e.ph === 'X' && e.dur >= 300);
-  const rafWall = rafs.map((e) => e.dur / 1000), rafCpu = rafs.map((e) => (e.tdur ?? e.dur) / 1000);
-  s = await state();
-  // Frames that re-meshed; a frame's full CPU time is reported by eframe in the next frame.
-  const remeshed = [], cpu = [], intervals = [];
-  for (let i = 1; i < samples.length; i++) {
-    if (samples[i].remeshCount !== samples[i - 1].remeshCount) {
-      remeshed.push(samples[i]);
-      if (i + 1 < samples.length && samples[i + 1].frame === samples[i].frame + 1) cpu.push(samples[i + 1].cpu_frame);
-      intervals.push(samples[i].t - samples[i - 1].t);
-    }
-  }
-  check(remeshed.length >= 10, `the drag re-meshed in ${remeshed.length} frames (${s.triangles} triangles)`);
-  const fig = (name, xs) => `${name} median ${med(xs).toFixed(2)} ms, p95 ${p95(xs).toFixed(2)} ms`;
-  if (remeshed.length) {
-    const col = (k) => remeshed.map((x) => x[k]);
-    console.log(`     ${exName}, default tolerance, ${s.triangles} triangles, ${remeshed.length} re-meshing frames while dragging P44:`);
-    console.log(`       ${fig('validate', col('validate'))}; ${fig('tessellate', col('tessellate'))}; ${fig('isoparms', col('isoparms'))}; ${fig('buffers', col('buffers'))}`);
-    console.log(`       ${fig('re-mesh', col('remesh'))}; ${fig('scene', col('scene'))}; ${fig('panels', col('panels'))}; ${fig('views', col('views'))}; ${fig('publish', col('publish'))}`);
-    console.log(`       ${fig('UI pass', col('ui'))}; ${fig('frame CPU (eframe, incl. paint)', cpu.length ? cpu : [0])}; ${fig('interval since the previous frame', intervals)}`);
-    console.log(`       animation frames of the drag (Chromium trace, main thread, ${rafs.length} frames): ${fig('wall', rafWall.length ? rafWall : [0])}; ${fig('thread CPU', rafCpu.length ? rafCpu : [0])}`);
-    console.log(`       [headless Chromium, WebGL on SwiftShader, load ${os.loadavg().map((x) => x.toFixed(2)).join(' ')}; the target is p95 <= 16 ms; asserted: thread-CPU p95 <= ${FRAME_P95_BOUND} ms]`);
-    check(rafCpu.length >= 10 && p95(rafCpu) <= FRAME_P95_BOUND, `drag frames: thread CPU p95 ${rafCpu.length ? p95(rafCpu).toFixed(2) : '-'} ms <= ${FRAME_P95_BOUND} ms (median ${rafCpu.length ? med(rafCpu).toFixed(2) : '-'} ms)`);
-    fs.writeFileSync(path.join(artifacts, 'drag-timings.json'), JSON.stringify({ example: exName, triangles: s.triangles, load: os.loadavg(), samples, rafWall, rafCpu }, null, 1));
-  }
-  await shot('12-example-after-drag.png');
+  await exampleDragChecks();
 
   // ---- File > Open JSON…: the real <input type=file> the app creates, through the file chooser ----
   const openName = 'islands.json';
@@ -911,11 +976,12 @@ try {
     `Save scene downloaded ${dl.suggestedFilename()} with its ${savedScene.patches?.length} patches`);
   }
 
+  await sceneFormatChecks();
   await modelViewChecks();
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {
-  if (e instanceof SkipRest) console.log('     E2E_ONLY=model: the other checks were skipped');
+  if (e instanceof SkipRest) console.log(`     E2E_ONLY=${process.env.E2E_ONLY}: the other checks were skipped`);
   else check(false, `exception: ${e.stack ?? e}`);
 } finally {
   await context.close();

@@ -165,6 +165,22 @@ pub enum Command {
     PickPatch(usize),
     /// Download the open scene (with the edits) in its own format.
     SaveScene,
+    /// Download the open scene (with the edits) in a format of choice (the core's writer; its
+    /// warnings shown).
+    SaveSceneAs(nurbs_patch::formats::Format),
+}
+
+/// The last scene saved: its file, format, text and the writer's warnings.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SavedScene {
+    /// The file name it was downloaded as.
+    pub file_name: String,
+    /// The format written.
+    pub format: String,
+    /// The text written.
+    pub text: String,
+    /// The core writer's notes where the format cannot say what a patch says.
+    pub warnings: Vec<String>,
 }
 
 /// The editor application (platform-independent; `web.rs` wraps it for eframe).
@@ -219,6 +235,8 @@ pub struct EditorApp {
     saved: Option<(u64, Settings, web_time::Instant)>,
     /// The open scene, when a scene file was opened (the editor holds its active patch).
     pub model: Option<SceneDoc>,
+    /// The last scene saved (cleared when another file opens).
+    pub saved_scene: Option<SavedScene>,
     /// Whether the 3D view shows the whole open scene (the model view; on when a scene opens).
     pub model_view: bool,
     /// The model view's mesh: the core's scene tessellation of the open scene.
@@ -275,6 +293,7 @@ impl EditorApp {
             marker3d: None,
             model: None,
             model_view: false,
+            saved_scene: None,
             scene_model: None,
             scene_generation: 0,
             model_key: None,
@@ -535,6 +554,7 @@ impl EditorApp {
                         self.status = format!("opened {name}: {} patches", doc.rows.len());
                         let patch_name = format!("{name}: {}", doc.rows[0].name);
                         self.model = Some(doc);
+                        self.saved_scene = None;
                         self.scene_generation += 1;
                         self.model_view = true;
                         self.model_fit_pending = true;
@@ -588,14 +608,27 @@ impl EditorApp {
                 self.selected_point = None;
                 self.mesh_key = None;
             }
-            Command::SaveScene => {
+            Command::SaveScene | Command::SaveSceneAs(_) => {
                 let tol = self.mesh_settings();
                 let Some(doc) = self.model.as_mut() else { return };
                 doc.store(self.editor.raw(), tol);
-                match doc.write() {
-                    Ok(text) => {
-                        platform::download(&doc.file_name, "text/plain", text.as_bytes());
-                        self.status = format!("saved {}", doc.file_name);
+                let format = match cmd {
+                    Command::SaveSceneAs(f) => f,
+                    _ => doc.format,
+                };
+                match doc.write_as(format) {
+                    Ok(w) => {
+                        let file_name = doc.file_name_as(format);
+                        platform::download(&file_name, "text/plain", w.text.as_bytes());
+                        self.status = match w.warnings.len() {
+                            0 => format!("saved {file_name}"),
+                            1 => format!("saved {file_name}: {}", w.warnings[0]),
+                            n => format!("saved {file_name} with {n} warnings (Scene panel)"),
+                        };
+                        let format = format.name().to_owned();
+                        let warnings = w.warnings;
+                        self.saved_scene =
+                            Some(SavedScene { file_name, format, text: w.text, warnings });
                     }
                     Err(e) => self.status = e,
                 }
@@ -1084,6 +1117,8 @@ impl EditorApp {
             }),
             "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error})).collect::<Vec<_>>()),
             "sceneActive": self.model.as_ref().map(|d| d.active),
+            "sceneFormat": self.model.as_ref().map(|d| d.format.name()),
+            "sceneSaved": self.saved_scene.as_ref().map(|s| serde_json::json!({"file": s.file_name, "format": s.format, "warnings": s.warnings})),
             "model": self.model_state(),
             "link": self.link.as_ref().ok(),
             "linkError": self.link.as_ref().err().filter(|e| !e.is_empty()),

@@ -3,6 +3,7 @@
 //! validation list.
 
 use egui::{Color32, RichText, Ui};
+use nurbs_patch::formats::Format;
 use nurbs_patch::knots::Direction;
 
 use crate::app::{Command, EditorApp};
@@ -24,7 +25,7 @@ pub fn menu_bar(ui: &mut Ui, app: &mut EditorApp, cmds: &mut Vec<Command>) {
                     cmds.push(cmd);
                 }
             };
-            item(ui, "file_open", "Open JSON…", true, Command::Open);
+            item(ui, "file_open", "Open… (JSON, nsi, RIB, OBJ, USD)", true, Command::Open);
             item(ui, "file_save", "Save JSON", true, Command::SaveJson);
             item(ui, "file_link", "Copy link", true, Command::CopyLink);
             ui.separator();
@@ -174,10 +175,32 @@ fn scene_ui(ui: &mut Ui, app: &mut EditorApp) {
             ui.end_row();
         }
     });
-    let r = ui.button("Save scene");
+    let r = ui.button(format!("Save scene ({})", doc.format.name()));
     rects.push(("scene_save".into(), r.rect));
     if r.clicked() {
         cmd = Some(Command::SaveScene);
+    }
+    // Any other format: the core's writers, their warnings shown below.
+    ui.horizontal(|ui| {
+        ui.label("Save as");
+        for f in Format::ALL.into_iter().filter(|f| f.is_built()) {
+            let r = ui.button(f.name()).on_hover_text(doc.file_name_as(f));
+            rects.push((format!("scene_save_{}", f.name()), r.rect));
+            if r.clicked() {
+                cmd = Some(Command::SaveSceneAs(f));
+            }
+        }
+    });
+    if let Some(s) = app.saved_scene.as_ref().filter(|s| !s.warnings.is_empty()) {
+        let title = format!("{} warnings saving {}", s.warnings.len(), s.file_name);
+        egui::CollapsingHeader::new(RichText::new(title).color(Color32::from_rgb(0xc0, 0x80, 0x00)))
+            .id_salt("scene_save_warnings")
+            .default_open(s.warnings.len() <= 4)
+            .show(ui, |ui| {
+                for w in &s.warnings {
+                    ui.label(w);
+                }
+            });
     }
     app.rects.extend(rects);
     model_ui(ui, app);

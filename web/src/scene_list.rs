@@ -1,7 +1,9 @@
-//! Scenes in the editor (#19 item 1, first part): a scene file (a JSON scene, the ɴsɪ stream;
-//! RIB, OBJ and USD when the core is built with them) read by the core's
+//! Scenes in the editor (#16 item 6, #19 item 1): a scene file (a JSON scene, the ɴsɪ stream,
+//! RIB, OBJ free-form, USD `.usda`; by its extension) read by the core's
 //! [`nurbs_patch::formats::read_scene`], its patches listed with name, validity and triangle
-//! count, one of them edited at a time, and the scene written back in its own format.
+//! count, one of them edited at a time, and the scene written by the core's
+//! [`nurbs_patch::formats::write_scene`] in its own format or any other, with the writer's
+//! warnings (where a format cannot say what the patch says).
 
 use nurbs_patch::formats::{self, Format};
 use nurbs_patch::scene::{Scene, ScenePatch};
@@ -102,9 +104,27 @@ impl SceneDoc {
     /// # Errors
     /// The writer's message (a value with no text form, a format not built in).
     pub fn write(&self) -> Result<String, String> {
-        formats::write_scene(&self.scene, self.format, &formats::WriteOptions::DEFAULT)
-            .map(|w| w.text)
+        self.write_as(self.format).map(|w| w.text)
+    }
+
+    /// The scene written in `format` by the core's writer: the text and its warnings (each
+    /// starting with the patch's name).
+    ///
+    /// # Errors
+    /// The writer's message (a value with no text form, a format not built in).
+    pub fn write_as(&self, format: Format) -> Result<formats::Written, String> {
+        formats::write_scene(&self.scene, format, &formats::WriteOptions::DEFAULT)
             .map_err(|e| e.to_string())
+    }
+
+    /// The file name the scene is saved as in `format`: its own name with that extension.
+    #[must_use]
+    pub fn file_name_as(&self, format: Format) -> String {
+        if format == self.format {
+            return self.file_name.clone();
+        }
+        let stem = self.file_name.rsplit_once('.').map_or(self.file_name.as_str(), |(s, _)| s);
+        format!("{stem}.{}", format.extension())
     }
 }
 
