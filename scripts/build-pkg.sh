@@ -24,7 +24,8 @@ if [ "${NURBS_SIMD:-1}" = 1 ]; then
   OPT_FEATURES="--enable-simd"
 fi
 # No default features: the RIB, OBJ and USD scene formats stay out of the .wasm (its 300 KB gzip
-# budget); parseScene and the writers have JSON and nsi (docs/FORMAT.md "Scene files").
+# budget); parseScene and the writers have JSON and nsi (docs/FORMAT.md "Scene files"). The web
+# editor's module (scripts/build-web.sh, 1.5 MB budget) has all five.
 # A separate target dir keeps these RUSTFLAGS from invalidating the native build's cache.
 RUSTFLAGS="${RUSTFLAGS:-} $RUSTFLAGS_EXTRA" CARGO_TARGET_DIR="$ROOT/target/pkg" \
   cargo build --quiet -p nurbs-patch --lib --target wasm32-unknown-unknown --no-default-features --features wasm \

@@ -8,7 +8,12 @@ fn main() {
     let mut src = String::new();
     for (konst, what, dir, exts) in [
         ("EXAMPLES", "example", "examples/patches", &["json"][..]),
-        ("SCENE_EXAMPLES", "example scene", "examples/scenes", &["json", "nsi", "rib", "obj", "usda"]),
+        (
+            "SCENE_EXAMPLES",
+            "example scene",
+            "examples/scenes",
+            &["json", "nsi", "rib", "obj", "usda"],
+        ),
     ] {
         let dir = root.join(dir);
         println!("cargo:rerun-if-changed={}", dir.display());

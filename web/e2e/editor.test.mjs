@@ -464,8 +464,17 @@ async function sceneFormatChecks() {
   const prims = (usda.match(/def NurbsPatch /g) ?? []).length;
   let s = await state();
   check(dl.suggestedFilename() === 'gallery.usda' && usda.startsWith('#usda 1.0') && prims === names.length
-    && s.sceneSaved?.file === 'gallery.usda' && s.sceneSaved.warnings.length === 0,
-  `Save as usda downloaded ${dl.suggestedFilename()} with ${prims} NurbsPatch prims (warnings ${JSON.stringify(s.sceneSaved?.warnings)})`);
+    && s.sceneSaved?.file === 'gallery.usda',
+  `Save as usda downloaded ${dl.suggestedFilename()} with ${prims} NurbsPatch prims`);
+  // USD's trim curves go by orientation: the writer's warnings name the patches whose loops a
+  // reader of the even-odd rule reads the other way; the Scene panel lists them.
+  const warned = s.sceneSaved?.warnings ?? [];
+  await frames(3);
+  s = await state();
+  check(warned.length > 0 && warned.every((w) => names.some((n) => w.startsWith(`${n}: `)))
+    && s.status === `saved gallery.usda with ${warned.length} warnings (Scene panel)` && s.rects.scene_save_warnings,
+  `the core's ${warned.length} warnings are shown ("${s.status}"; ${warned.map((w) => w.slice(0, 40)).join(' | ')})`);
+  await shot('41-scene-saved-as-usda.png');
   // The USD file dropped on the page opens as the same scene.
   const dropped = path.join(artifacts, 'gallery.usda');
   fs.writeFileSync(dropped, usda);
@@ -473,7 +482,7 @@ async function sceneFormatChecks() {
   await listed('gallery.usda', 'usda');
   await dropFile(path.join(dir, 'gallery.obj'));
   await listed('gallery.obj', 'obj');
-  await shot('41-scene-obj-dropped.png');
+  await shot('42-scene-obj-dropped.png');
 }
 async function modelViewChecks() {
   // The bundled closed model: welded, no open edge, every patch in it.

@@ -541,6 +541,7 @@ impl EditorApp {
                     self.editor.load_json(&name, text);
                     // A patch of its own: it leaves the open scene (not its active patch).
                     self.model = None;
+                    self.saved_scene = None;
                     self.settings.fit_pending = true;
                     self.settings.diagram_window = None;
                     self.settings.patch_name = name;
@@ -574,6 +575,7 @@ impl EditorApp {
                 }
                 if self.editor.load_json(&name, &text) {
                     self.model = None;
+                    self.saved_scene = None;
                     self.settings.fit_pending = true;
                     self.settings.diagram_window = None;
                     self.status = format!("opened {name}");

@@ -193,14 +193,17 @@ fn scene_ui(ui: &mut Ui, app: &mut EditorApp) {
     });
     if let Some(s) = app.saved_scene.as_ref().filter(|s| !s.warnings.is_empty()) {
         let title = format!("{} warnings saving {}", s.warnings.len(), s.file_name);
-        egui::CollapsingHeader::new(RichText::new(title).color(Color32::from_rgb(0xc0, 0x80, 0x00)))
-            .id_salt("scene_save_warnings")
-            .default_open(s.warnings.len() <= 4)
-            .show(ui, |ui| {
-                for w in &s.warnings {
-                    ui.label(w);
-                }
-            });
+        let r = egui::CollapsingHeader::new(
+            RichText::new(title).color(Color32::from_rgb(0xc0, 0x80, 0x00)),
+        )
+        .id_salt("scene_save_warnings")
+        .default_open(s.warnings.len() <= 4)
+        .show(ui, |ui| {
+            for w in &s.warnings {
+                ui.label(w);
+            }
+        });
+        rects.push(("scene_save_warnings".into(), r.header_response.rect));
     }
     app.rects.extend(rects);
     model_ui(ui, app);

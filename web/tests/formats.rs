@@ -5,7 +5,7 @@
 //! changes meaning shows the writer's warnings.
 
 use nurbs_patch::attr::Naming;
-use nurbs_patch::formats::{read_scene, Format};
+use nurbs_patch::formats::{read_scene, write_scene, Format, WriteOptions};
 use nurbs_patch::scene::Scene;
 use nurbs_patch::RawPatch;
 use nurbs_patch_editor::app::{Command, EditorApp, Settings};
@@ -95,8 +95,8 @@ fn an_edited_scene_saves_in_every_format_to_the_same_validated_patches() {
         let own = app.saved_scene.clone().expect("saved");
         assert_eq!(own.file_name, name, "saved in its own format under its own name");
         assert_eq!(own.format, format.name());
-        let doc = app.model.as_ref().unwrap();
-        let expected = validated(&doc.scene);
+        let expected = validated(&app.model.as_ref().unwrap().scene);
+        let doc = app.model.clone().unwrap();
         assert_eq!(doc.scene.patches[1].raw, *app.editor.raw(), "the edit is in the scene");
         assert_eq!(validated(&read_scene(&own.text, format).unwrap()), expected, "{name}");
         for to in Format::ALL {
@@ -105,11 +105,21 @@ fn an_edited_scene_saves_in_every_format_to_the_same_validated_patches() {
             let stem = name.rsplit_once('.').unwrap().0;
             assert_eq!(saved.file_name, format!("{stem}.{}", to.extension()));
             assert_eq!(saved.format, to.name());
-            let back = read_scene(&saved.text, to).unwrap_or_else(|e| panic!("{name} as {to}: {e}"));
+            let back =
+                read_scene(&saved.text, to).unwrap_or_else(|e| panic!("{name} as {to}: {e}"));
             assert_eq!(validated(&back), expected, "{name} saved as {to}");
-            // The gallery maps to every format as it is.
-            assert!(saved.warnings.is_empty(), "{name} as {to}: {:?}", saved.warnings);
-            assert_eq!(app.status, format!("saved {}", saved.file_name));
+            // The core's warnings (RIB's one trim sense and USD's orientation rule cannot say
+            // what the gallery's crossing loops say), in the status and the Scene panel.
+            let core = write_scene(&doc.scene, to, &WriteOptions::DEFAULT).unwrap();
+            assert_eq!(saved.warnings, core.warnings, "{name} as {to}");
+            assert_eq!(saved.text, core.text, "{name} as {to}");
+            let status = match saved.warnings.len() {
+                0 => format!("saved {}", saved.file_name),
+                1 => format!("saved {}: {}", saved.file_name, saved.warnings[0]),
+                n => format!("saved {} with {n} warnings (Scene panel)", saved.file_name),
+            };
+            assert_eq!(saved.warnings.is_empty(), !matches!(to, Format::Rib | Format::Usda));
+            assert_eq!(app.status, status);
             frame(&ctx, &mut app, vec![]);
         }
         assert!(app.model.is_some(), "saving keeps the scene open");
@@ -125,16 +135,18 @@ fn a_conversion_that_changes_the_file_shows_the_writers_warnings() {
     let (ctx, mut app) = open("renamed.json", &text);
     app.run(&ctx, Command::SaveSceneAs(Format::Usda));
     let saved = app.saved_scene.clone().expect("saved");
-    let core = nurbs_patch::formats::write_scene(
+    let core = write_scene(
         &read_scene(&text, Format::Json).unwrap(),
         Format::Usda,
-        &nurbs_patch::formats::WriteOptions::DEFAULT,
+        &WriteOptions::DEFAULT,
     )
     .unwrap();
     assert!(!core.warnings.is_empty());
     assert_eq!(saved.warnings, core.warnings, "the core's warnings, as written");
     assert_eq!(saved.text, core.text);
-    assert!(app.status.contains("my patch"), "{}", app.status);
+    assert!(saved.warnings.iter().any(|w| w.starts_with("my patch: written as the prim")));
+    let n = core.warnings.len();
+    assert_eq!(app.status, format!("saved renamed.usda with {n} warnings (Scene panel)"));
     let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
     assert_eq!(state["sceneSaved"]["file"], "renamed.usda");
     assert_eq!(state["sceneSaved"]["warnings"].as_array().unwrap().len(), core.warnings.len());
