@@ -137,7 +137,7 @@ async function loadViaLink(doc, name, valid = true) {
   if (valid) await waitFor(() => window.__nurbsEditor.valid && window.__nurbsEditor.triangles > 0, `${name} to mesh`, 30000);
   await frames(3);
 }
-// Opens a file through File > Open JSON… (the file chooser, or the <input type=file> it created).
+// Opens a file through File > Open… (the file chooser, or the <input type=file> it created).
 async function openFile(file) {
   const name = path.basename(file);
   let chooser = null;
@@ -152,7 +152,7 @@ async function openFile(file) {
     // Chromium shows no chooser without a fresh user activation (a click egui handled too late
     // on a loaded machine): set the file on the <input type=file> the app created instead.
     const inputs = await page.locator('input[type=file]').count();
-    check(inputs > 0, `File > Open JSON… created an <input type=file> (${inputs}; no chooser event)`);
+    check(inputs > 0, `File > Open… created an <input type=file> (${inputs}; no chooser event)`);
     if (inputs > 0) await page.locator('input[type=file]').last().setInputFiles(file);
   }
   // A patch file says `opened NAME`, a scene `opened NAME: N patches`.
