@@ -483,6 +483,9 @@ async function sceneFormatChecks() {
   await dropFile(path.join(dir, 'gallery.obj'));
   await listed('gallery.obj', 'obj');
   await shot('42-scene-obj-dropped.png');
+  // Examples > Scenes has every bundled format.
+  await openSceneExample('gallery.usda');
+  await listed('gallery.usda', 'usda');
 }
 async function modelViewChecks() {
   // The bundled closed model: welded, no open edge, every patch in it.
@@ -707,7 +710,7 @@ try {
 
   await exampleDragChecks();
 
-  // ---- File > Open JSON…: the real <input type=file> the app creates, through the file chooser ----
+  // ---- File > Open…: the real <input type=file> the app creates, through the file chooser ----
   const openName = 'islands.json';
   const openText = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'patches', openName), 'utf8'));
   const beforeOpen = await shot('13-before-open.png');
