@@ -1117,7 +1117,7 @@ impl EditorApp {
                 let v = s.viewport;
                 serde_json::json!({"uvMin": [v.uv_min.x, v.uv_min.y], "uvMax": [v.uv_max.x, v.uv_max.y], "origin": [v.origin.x, v.origin.y], "scale": [v.scale.x, v.scale.y]})
             }),
-            "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error})).collect::<Vec<_>>()),
+            "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error, "warnings": r.warnings})).collect::<Vec<_>>()),
             "sceneActive": self.model.as_ref().map(|d| d.active),
             "sceneFormat": self.model.as_ref().map(|d| d.format.name()),
             "sceneSaved": self.saved_scene.as_ref().map(|s| serde_json::json!({"file": s.file_name, "format": s.format, "warnings": s.warnings})),

@@ -165,12 +165,23 @@ fn scene_ui(ui: &mut Ui, app: &mut EditorApp) {
             if r.clicked() && doc.active != k {
                 cmd = Some(Command::PickPatch(k));
             }
-            if row.valid {
-                ui.colored_label(Color32::from_rgb(0x20, 0xa0, 0x40), "✓ valid");
-            } else {
-                ui.colored_label(Color32::RED, "✖ invalid")
-                    .on_hover_text(row.error.clone().unwrap_or_default());
-            }
+            ui.horizontal(|ui| {
+                if row.valid {
+                    ui.colored_label(Color32::from_rgb(0x20, 0xa0, 0x40), "✓ valid");
+                } else {
+                    ui.colored_label(Color32::RED, "✖ invalid")
+                        .on_hover_text(row.error.clone().unwrap_or_default());
+                }
+                if !row.warnings.is_empty() {
+                    let amber = Color32::from_rgb(0xc0, 0x80, 0x00);
+                    let n = row.warnings.len();
+                    ui.colored_label(
+                        amber,
+                        if n == 1 { "1 warning".into() } else { format!("{n} warnings") },
+                    )
+                    .on_hover_text(row.warnings.join("\n"));
+                }
+            });
             ui.label(format!("{} triangles", row.triangles));
             ui.end_row();
         }

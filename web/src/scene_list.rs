@@ -31,6 +31,9 @@ pub struct Row {
     pub triangles: usize,
     /// The first error (validation or tessellation), if any.
     pub error: Option<String>,
+    /// The core's warnings: how the reader mapped the file's data (a skipped RIB parameter, a
+    /// derived trim sense), then validation's.
+    pub warnings: Vec<String>,
 }
 
 /// An open scene: its file, format, patches and which one the editor holds.
@@ -140,20 +143,24 @@ fn put(p: &mut ScenePatch, raw: &RawPatch) -> bool {
 
 fn row(p: &ScenePatch, mesh: MeshSettings) -> Row {
     let name = if p.name.is_empty() { "(unnamed)".to_owned() } else { p.name.clone() };
+    let strings = |ws: &[nurbs_patch::Warning]| ws.iter().map(ToString::to_string).collect();
     if let Some(e) = p.read_errors.first() {
-        return Row { name, valid: false, triangles: 0, error: Some(e.to_string()) };
+        let warnings = strings(&p.read_warnings);
+        return Row { name, valid: false, triangles: 0, error: Some(e.to_string()), warnings };
     }
     match p.validate() {
         Ok(patch) => {
             let tol = mesh.tolerance_rel * preview::model_size(&patch);
             let m = preview::mesh(&patch, tol, mesh.min_angle);
-            Row { name, valid: true, triangles: m.triangle_count(), error: m.error }
+            let warnings = strings(patch.warnings());
+            Row { name, valid: true, triangles: m.triangle_count(), error: m.error, warnings }
         }
         Err(report) => Row {
             name,
             valid: false,
             triangles: 0,
             error: report.errors.first().map(ToString::to_string),
+            warnings: strings(&report.warnings),
         },
     }
 }

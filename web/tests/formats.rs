@@ -2,7 +2,7 @@
 //! USD scenes open (Examples > Scenes, File > Open and drop all reach `Command::LoadText`) with
 //! the patches the core's `read_scene` reads from the same text, edit, and save in every format
 //! through the core's writers, reading back to the same validated patches; a conversion that
-//! changes meaning shows the writer's warnings.
+//! changes meaning shows the writer's warnings, and the reader's warnings are listed per patch.
 
 use nurbs_patch::attr::Naming;
 use nurbs_patch::formats::{read_scene, write_scene, Format, WriteOptions};
@@ -154,4 +154,21 @@ fn a_conversion_that_changes_the_file_shows_the_writers_warnings() {
     let back = read_scene(&saved.text, Format::Usda).unwrap();
     assert_eq!(back.patches.iter().filter(|p| p.name == "my patch").count(), 1);
     frame(&ctx, &mut app, vec![]);
+}
+
+#[test]
+fn the_readers_warnings_are_listed_per_patch() {
+    // A NuPatch parameter that is no patch attribute: the RIB reader skips it and says so.
+    let text = file("gallery.rib").replacen("    \"P\" [", "    \"Cs\" [1 0 0] \"P\" [", 1);
+    let core = read_scene(&text, Format::Rib).unwrap();
+    let expected: Vec<String> =
+        core.patches[0].validate().unwrap().warnings().iter().map(ToString::to_string).collect();
+    assert!(expected.iter().any(|w| w.contains("`Cs`")), "{expected:?}");
+    let (_ctx, app) = open("colour.rib", &text);
+    let doc = app.model.as_ref().expect("a scene");
+    assert_eq!(doc.rows[0].warnings, expected);
+    assert!(doc.rows[0].valid);
+    assert!(doc.rows[1..].iter().all(|r| r.warnings.is_empty()), "{:?}", doc.rows);
+    let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
+    assert_eq!(state["scenePatches"][0]["warnings"].as_array().unwrap().len(), expected.len());
 }
