@@ -23,7 +23,7 @@ mod imp {
         let Ok(el) = doc.create_element("input") else { return };
         let Ok(input) = el.dyn_into::<web_sys::HtmlInputElement>() else { return };
         input.set_type("file");
-        input.set_accept(".json,.nsi,.rib,.obj,.usda,application/json");
+        input.set_accept(".json,.nsi,.rib,.obj,.usda,.usd,application/json");
         let _ = input.style().set_property("display", "none");
         if let Some(body) = doc.body() {
             let _ = body.append_child(&input);
