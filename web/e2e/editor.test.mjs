@@ -988,8 +988,11 @@ try {
     `Save scene downloaded ${dl.suggestedFilename()} with its ${savedScene.patches?.length} patches`);
   }
 
-  await sceneFormatChecks();
   await modelViewChecks();
+  // After the model view's checks: run before them (the settings they leave in local storage),
+  // the model view's drag picked face_2, whose P0 shares its screen position with another handle
+  // of that patch, and moved the other one (2 of 2 full runs); alone and here they pass.
+  await sceneFormatChecks();
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {
