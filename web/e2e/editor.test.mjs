@@ -989,9 +989,9 @@ try {
   }
 
   await modelViewChecks();
-  // After the model view's checks: run before them (the settings they leave in local storage),
-  // the model view's drag picked face_2, whose P0 shares its screen position with another handle
-  // of that patch, and moved the other one (2 of 2 full runs); alone and here they pass.
+  // After the model view's checks: run before them, the model view's drag (of P0 of face_2 then)
+  // moved another handle of that patch, not P0, in 2 of 2 full runs (likely handles that overlap
+  // on screen; not root-caused); alone, and with these checks after them, they pass.
   await sceneFormatChecks();
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
