@@ -11,15 +11,8 @@ use nurbs_patch::RawPatch;
 use nurbs_patch_editor::app::{Command, EditorApp, Settings};
 use nurbs_patch_editor::SCENE_EXAMPLES;
 
-fn frame(ctx: &egui::Context, app: &mut EditorApp, events: Vec<egui::Event>) {
-    let input = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1400.0, 900.0))),
-        events,
-        ..Default::default()
-    };
-    let mut out = ctx.run_ui(input, |ui| app.ui(ui));
-    out.textures_delta.clear();
-}
+mod support;
+use support::frame;
 
 /// The file `examples/scenes/{name}` as on disk.
 fn file(name: &str) -> String {

@@ -9,18 +9,11 @@ use nurbs_patch_editor::app::{Command, EditorApp, Settings};
 use nurbs_patch_editor::model_view::{self, Model};
 use nurbs_patch_editor::{view3d, SCENE_EXAMPLES};
 
+mod support;
+use support::frame;
+
 const CLOSED: &str = "capsule_cylinder.json";
 const UNSTITCHED: &str = "gallery.json";
-
-fn frame(ctx: &egui::Context, app: &mut EditorApp, events: Vec<egui::Event>) {
-    let input = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1400.0, 900.0))),
-        events,
-        ..Default::default()
-    };
-    let mut out = ctx.run_ui(input, |ui| app.ui(ui));
-    out.textures_delta.clear();
-}
 
 fn scene_text(name: &str) -> &'static str {
     SCENE_EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).expect("bundled scene")

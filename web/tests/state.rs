@@ -10,6 +10,9 @@ use nurbs_patch_editor::refine;
 use nurbs_patch_editor::state::Editor;
 use nurbs_patch_editor::trims;
 
+mod support;
+use support::frame;
+
 fn bicubic() -> Editor {
     Editor::from_json(example("trimmed-bicubic.json").expect("bundled example")).expect("json")
 }
@@ -220,16 +223,6 @@ fn added_loops_are_valid_and_exact() {
 }
 
 // ----- the UI, headless -----
-
-fn frame(ctx: &egui::Context, app: &mut EditorApp, events: Vec<egui::Event>) {
-    let input = egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1400.0, 900.0))),
-        events,
-        ..Default::default()
-    };
-    let mut out = ctx.run_ui(input, |ui| app.ui(ui));
-    out.textures_delta.clear();
-}
 
 fn click(ctx: &egui::Context, app: &mut EditorApp, name: &str) {
     let r = app.rects[name];
