@@ -8,7 +8,7 @@ use nurbs_patch::attr::Naming;
 use nurbs_patch::formats::{read_scene, write_scene, Format, WriteOptions};
 use nurbs_patch::scene::Scene;
 use nurbs_patch::RawPatch;
-use nurbs_patch_editor::app::{Command, EditorApp, Settings};
+use nurbs_patch_editor::app::{Command, EditorApp};
 use nurbs_patch_editor::SCENE_EXAMPLES;
 
 mod support;
@@ -20,13 +20,9 @@ fn file(name: &str) -> String {
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
+/// The app with `text` open as the file `name` (1 frame after loading it).
 fn open(name: &str, text: &str) -> (egui::Context, EditorApp) {
-    let ctx = egui::Context::default();
-    let mut app = EditorApp::new(Settings::default());
-    frame(&ctx, &mut app, vec![]);
-    app.run(&ctx, Command::LoadText(name.into(), text.into()));
-    frame(&ctx, &mut app, vec![]);
-    (ctx, app)
+    support::open(name, text, 1)
 }
 
 /// Every patch's name and validated attributes (in one naming form, as tests/scene_gallery.rs

@@ -5,7 +5,7 @@
 
 use nurbs_patch::scene::Scene;
 use nurbs_patch::weld;
-use nurbs_patch_editor::app::{Command, EditorApp, Settings};
+use nurbs_patch_editor::app::{Command, EditorApp};
 use nurbs_patch_editor::model_view::{self, Model};
 use nurbs_patch_editor::{view3d, SCENE_EXAMPLES};
 
@@ -19,15 +19,9 @@ fn scene_text(name: &str) -> &'static str {
     SCENE_EXAMPLES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).expect("bundled scene")
 }
 
-/// The app with the bundled scene `name` (or `text` as `name`) open, after two frames.
+/// The app with `text` open as the file `name` (2 frames after loading it).
 fn open(name: &str, text: &str) -> (egui::Context, EditorApp) {
-    let ctx = egui::Context::default();
-    let mut app = EditorApp::new(Settings::default());
-    frame(&ctx, &mut app, vec![]);
-    app.run(&ctx, Command::LoadText(name.into(), text.into()));
-    frame(&ctx, &mut app, vec![]);
-    frame(&ctx, &mut app, vec![]);
-    (ctx, app)
+    support::open(name, text, 2)
 }
 
 fn read(text: &str) -> Scene {
