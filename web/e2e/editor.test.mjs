@@ -487,6 +487,8 @@ async function sceneFormatChecks() {
   await openSceneExample('gallery.usda');
   await listed('gallery.usda', 'usda');
 }
+async function sceneLinkChecks() {}
+const q3differ = (a, b) => [0, 1, 2].some((c) => a[c] !== b[c]);
 async function modelViewChecks() {
   // The bundled closed model: welded, no open edge, every patch in it.
   const closed = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'scenes', 'capsule_cylinder.json'), 'utf8'));
@@ -530,10 +532,16 @@ async function modelViewChecks() {
       `clicking ${closed.patches[k].name} in the model edits it (active ${s.sceneActive}, "${s.name}")`);
     const img2 = await shot('41-model-picked.png');
     check(changedShare(img, img2, view) > 0.005, 'the highlight moved to the clicked patch');
-    // Drag one of its control points: the model is meshed again when the drag ends.
-    const h = s.handles3d.find((q) => q[1] > view[0] + 40 && q[1] < view[0] + view[2] - 40 && q[2] > view[1] + 80 && q[2] < view[1] + view[3] - 80);
-    check(h !== undefined, `a handle of ${closed.patches[k].name} in the view (${s.handles3d.length} handles)`);
+    // Drag one of its control points: the model is meshed again when the drag ends. A handle
+    // no other handle's 12 px hit square covers: control points that coincide on screen (the
+    // collapsed edges of the capsule's caps) are grabbed by the one drawn on top, and which
+    // patch is hit above depends on the layout left by earlier checks (a side panel widened by a
+    // scene's longer rows narrows the 3D view).
+    const alone = (q) => s.handles3d.every((o) => o === q || Math.abs(o[1] - q[1]) >= 12 || Math.abs(o[2] - q[2]) >= 12);
+    const h = s.handles3d.find((q) => q[1] > view[0] + 40 && q[1] < view[0] + view[2] - 40 && q[2] > view[1] + 80 && q[2] < view[1] + view[3] - 80 && alone(q));
+    check(h !== undefined, `a handle of ${closed.patches[k].name} in the view, apart from the others (${s.handles3d.length} handles)`);
     if (h) {
+      const pts0 = s.points;
       const [rev, p0] = [s.model.rev, s.points[h[0]]];
       await page.mouse.move(h[1], h[2]);
       await page.mouse.down();
@@ -548,8 +556,9 @@ async function modelViewChecks() {
       await frames(3);
       s = await state();
       const moved = Math.hypot(...[0, 1, 2].map((c) => s.points[h[0]][c] - p0[c]));
-      check(moved > 0 && during.model.rev === rev && s.model.rev > rev,
-        `dragging P${h[0]} of ${closed.patches[k].name} (moved ${moved.toFixed(3)}) re-meshed the model once the drag ended: ${s.model.status}`);
+      const others = s.points.map((q, i) => i).filter((i) => i !== h[0] && q3differ(s.points[i], pts0[i]));
+      check(moved > 0 && others.length === 0 && during.model.rev === rev && s.model.rev > rev,
+        `dragging P${h[0]} of ${closed.patches[k].name} (moved ${moved.toFixed(3)}; others moved: ${others.join(', ') || 'none'}) re-meshed the model once the drag ended: ${s.model.status}`);
       const img4 = await shot('41b-model-edited.png');
       check(changedShare(img2, img4, view) > 0.002, 'the model view shows the edit');
     }
@@ -578,19 +587,15 @@ try {
   console.log(`     ready after ${Date.now() - t0} ms; WebGL ${JSON.stringify(await page.evaluate(() => window.__nurbsRenderer))}`);
   await settle();
   let s = await state();
-  if (process.env.E2E_ONLY === 'model') {
-    // A quick run of the model view's checks alone (E2E_ONLY=model node editor.test.mjs).
-    await modelViewChecks();
-    throw new SkipRest();
-  }
-  if (process.env.E2E_ONLY === 'drag') {
-    // The drag's frame and per-edit figures alone (E2E_ONLY=drag node editor.test.mjs).
-    await exampleDragChecks();
-    throw new SkipRest();
-  }
-  if (process.env.E2E_ONLY === 'formats') {
-    // The RIB/OBJ/USD scene checks alone (E2E_ONLY=formats node editor.test.mjs).
-    await sceneFormatChecks();
+  // E2E_ONLY=GROUP[,GROUP...] runs those groups of checks alone, in the order given (e.g.
+  // E2E_ONLY=formats,model and E2E_ONLY=model,formats: the groups pass in any order).
+  const groups = { model: modelViewChecks, drag: exampleDragChecks, formats: sceneFormatChecks, link: sceneLinkChecks };
+  if (process.env.E2E_ONLY) {
+    for (const g of process.env.E2E_ONLY.split(',')) {
+      if (!groups[g]) throw new Error(`E2E_ONLY: no group ${g} (${Object.keys(groups).join(', ')})`);
+      console.log(`     ---- ${g} ----`);
+      await groups[g]();
+    }
     throw new SkipRest();
   }
   check(s.valid === true, 'the bundled example is valid');
@@ -988,11 +993,11 @@ try {
     `Save scene downloaded ${dl.suggestedFilename()} with its ${savedScene.patches?.length} patches`);
   }
 
-  await modelViewChecks();
-  // After the model view's checks: run before them, the model view's drag (of P0 of face_2 then)
-  // moved another handle of that patch, not P0, in 2 of 2 full runs (likely handles that overlap
-  // on screen; not root-caused); alone, and with these checks after them, they pass.
+  // The formats' checks first: the model view's drag once failed after them (it grabbed a
+  // handle coinciding with the one meant; see modelViewChecks), E2E_ONLY runs other orders.
   await sceneFormatChecks();
+  await modelViewChecks();
+  await sceneLinkChecks();
 
   check(consoleErrors.length === 0, `no console errors (${consoleErrors.slice(0, 3).join(' | ')})`);
 } catch (e) {
