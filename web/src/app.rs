@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use glam::DVec2;
 use nurbs_patch::knots::Direction;
+use nurbs_patch::scene::{Scene, ScenePatch};
 use nurbs_patch::RawPatch;
 
 use crate::analysis::{self, Analysis, CurvatureField, DeviationField, Shading};
@@ -18,7 +19,7 @@ use crate::model_view::Model;
 use crate::preview::{self, PreviewMesh};
 use crate::refine;
 use crate::scene_list::SceneDoc;
-use crate::share::Link;
+use crate::share::{Link, LinkPatch};
 use crate::state::Editor;
 use crate::view3d::{self, Camera, GpuData, Renderer, Show3d};
 use crate::{diagram_view, panels, pick, platform, EXAMPLES};
@@ -322,6 +323,7 @@ impl EditorApp {
                 };
                 let mut app = EditorApp::new(settings);
                 app.status = format!("opened the link ({name})");
+                app.open_link_scene(&link);
                 app
             }
             Ok(None) => EditorApp::new(stored),
@@ -496,25 +498,40 @@ impl EditorApp {
         s
     }
 
-    /// The link of the current document and settings (the fragment without `#`).
+    /// The link of the current document and settings (the fragment without `#`): of the
+    /// open scene (every patch, the edited one, the model view's switch) when there is one.
     ///
     /// # Errors
     /// When the document is too large for a link ([`crate::share::MAX_LINK_CHARS`]).
     pub fn make_link(&self) -> Result<String, String> {
-        let settings =
-            Settings { diagram_window: self.settings.diagram_window, ..self.settings.clone() };
-        Link::single(&self.settings.patch_name, &self.editor.to_json(), &settings)
-            .and_then(|l| l.to_fragment())
-            .map_err(|e| e.to_string())
+        let raw = self.editor.raw();
+        let link = match &self.model {
+            Some(doc) => {
+                let scene = doc.with_active(raw);
+                let patches = scene.patches.iter().map(|p| LinkPatch {
+                    name: p.name.clone(),
+                    doc: nurbs_patch::json::raw_to_value(&p.raw),
+                });
+                let link = Link::new(patches.collect(), doc.active, &self.settings);
+                Link { scene: doc.file_name.clone(), model_view: self.model_view, ..link }
+            }
+            None => {
+                let doc = nurbs_patch::json::raw_to_value(raw);
+                let patch = LinkPatch { name: self.settings.patch_name.clone(), doc };
+                Link::new(vec![patch], 0, &self.settings)
+            }
+        };
+        link.to_fragment().map_err(|e| e.to_string())
     }
 
-    /// Opens a link: its document (undoable) and its settings.
+    /// Opens a link: its document (undoable), its scene and its settings.
     fn open_link(&mut self, fragment: &str) {
         match Link::from_fragment(fragment) {
             Ok(Some(link)) => {
                 let (name, json) = link.active_patch();
                 if self.editor.load_json(name, &json) {
                     self.model = None;
+                    self.saved_scene = None;
                     self.settings = Settings {
                         patch_json: String::new(),
                         patch_name: name.to_owned(),
@@ -523,12 +540,34 @@ impl EditorApp {
                     self.mesh_key = None;
                     self.selected_point = None;
                     self.status = format!("opened the link ({name})");
+                    self.open_link_scene(&link);
                 }
                 platform::clear_fragment();
             }
             Ok(None) => {}
             Err(e) => self.status = e.to_string(),
         }
+    }
+
+    /// The scene of a scene's link (the editor already holds its active patch), with the
+    /// model view as it was and the link's camera.
+    fn open_link_scene(&mut self, link: &Link) {
+        if link.scene.is_empty() {
+            return;
+        }
+        // Read as the editor reads the active patch, so the two are the same attributes.
+        let patches = link.patches.iter().map(|p| {
+            let (raw, read_errors) =
+                nurbs_patch::json::raw_from_json_str(&p.doc.to_string()).unwrap_or_default();
+            ScenePatch { name: p.name.clone(), raw, read_errors, ..ScenePatch::default() }
+        });
+        let scene = Scene { patches: patches.collect(), ..Scene::default() };
+        let doc = SceneDoc::new(&link.scene, scene, link.active);
+        self.settings.patch_name = format!("{}: {}", doc.file_name, doc.rows[doc.active].name);
+        self.model = Some(doc);
+        self.scene_generation += 1;
+        self.model_view = link.model_view;
+        self.model_fit_pending = false;
     }
 
     /// Runs one command.
@@ -549,7 +588,7 @@ impl EditorApp {
                 }
             }
             Command::LoadText(name, text) => {
-                match SceneDoc::open(&name, &text, self.mesh_settings()) {
+                match SceneDoc::open(&name, &text) {
                     Some(Ok(doc)) => {
                         let raw = doc.raw(0).cloned().unwrap_or_default();
                         self.status = format!("opened {name}: {} patches", doc.rows.len());
@@ -597,9 +636,8 @@ impl EditorApp {
             }
             Command::OpenLink(f) => self.open_link(&f),
             Command::PickPatch(k) => {
-                let tol = self.mesh_settings();
                 let Some(doc) = self.model.as_mut() else { return };
-                doc.store(self.editor.raw(), tol);
+                doc.store(self.editor.raw());
                 let Some(raw) = doc.raw(k).cloned() else { return };
                 doc.active = k;
                 self.settings.patch_name = format!("{}: {}", doc.file_name, doc.rows[k].name);
@@ -611,9 +649,8 @@ impl EditorApp {
                 self.mesh_key = None;
             }
             Command::SaveScene | Command::SaveSceneAs(_) => {
-                let tol = self.mesh_settings();
                 let Some(doc) = self.model.as_mut() else { return };
-                doc.store(self.editor.raw(), tol);
+                doc.store(self.editor.raw());
                 let format = match cmd {
                     Command::SaveSceneAs(f) => f,
                     _ => doc.format,
@@ -1117,7 +1154,7 @@ impl EditorApp {
                 let v = s.viewport;
                 serde_json::json!({"uvMin": [v.uv_min.x, v.uv_min.y], "uvMax": [v.uv_max.x, v.uv_max.y], "origin": [v.origin.x, v.origin.y], "scale": [v.scale.x, v.scale.y]})
             }),
-            "scenePatches": self.model.as_ref().map(|d| d.rows.iter().map(|r| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": r.triangles, "error": r.error, "warnings": r.warnings})).collect::<Vec<_>>()),
+            "scenePatches": self.model.as_ref().map(|d| d.rows.iter().enumerate().map(|(k, r)| serde_json::json!({"name": r.name, "valid": r.valid, "triangles": self.scene_model.as_ref().and_then(|m| m.triangles_of(k)), "error": r.error, "warnings": r.warnings})).collect::<Vec<_>>()),
             "sceneActive": self.model.as_ref().map(|d| d.active),
             "sceneFormat": self.model.as_ref().map(|d| d.format.name()),
             "sceneSaved": self.saved_scene.as_ref().map(|s| serde_json::json!({"file": s.file_name, "format": s.format, "warnings": s.warnings})),

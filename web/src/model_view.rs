@@ -158,6 +158,22 @@ impl Model {
             .map_or_else(Vec::new, |t| t.mesh.triangle_ranges().iter().map(|r| r.1).collect())
     }
 
+    /// Triangles of the scene's patch `k` in the model (`None`: left out, or no model): what
+    /// the scene's list shows.
+    #[must_use]
+    pub fn triangles_of(&self, k: usize) -> Option<usize> {
+        let at = self.scene_index.iter().position(|&i| i == k)?;
+        self.triangles_per_patch().get(at).copied()
+    }
+
+    /// Whether the weld is strained: the core warned (uses of an edge that disagree beyond the
+    /// tolerance, ...) or a patch's mesh is further than the tolerance from its surface.
+    #[must_use]
+    pub fn strained(&self) -> bool {
+        let warned = self.tess.as_ref().is_some_and(|t| !t.warnings.is_empty());
+        warned || self.max_deviation() > self.tolerance
+    }
+
     /// The status line: patches, vertices, triangles, open edges, worst deviation / tolerance,
     /// time.
     #[must_use]
@@ -230,6 +246,12 @@ impl Model {
             (std::array::from_fn(|c| lo[c].min(p[c])), std::array::from_fn(|c| hi[c].max(p[c])))
         }))
     }
+}
+
+/// The status line as a label, red when the weld is strained ([`Model::strained`]).
+pub fn status_label(ui: &mut egui::Ui, m: &Model) {
+    let t = egui::RichText::new(m.status_line());
+    ui.label(if m.strained() { t.color(egui::Color32::RED) } else { t });
 }
 
 /// The colour-map texture (RGBA texels) of the tints, then [`SELECTED`].

@@ -182,7 +182,11 @@ fn scene_ui(ui: &mut Ui, app: &mut EditorApp) {
                     .on_hover_text(row.warnings.join("\n"));
                 }
             });
-            ui.label(format!("{} triangles", row.triangles));
+            // The model's count (one tolerance for the scene, welded edges shared), not the
+            // patch's own mesh of the Tessellation section.
+            let n = app.scene_model.as_ref().and_then(|m| m.triangles_of(k));
+            ui.label(n.map_or("—".into(), |n| format!("{n} triangles")))
+                .on_hover_text("in the model's mesh (the scene's tolerance)");
             ui.end_row();
         }
     });
@@ -231,7 +235,7 @@ fn model_ui(ui: &mut Ui, app: &mut EditorApp) {
         .on_hover_text("the scene's merged mesh (welded where it has stitching ids), open edges in red; click a patch to edit it");
     app.rects.insert("model_view".into(), r.rect);
     let Some(m) = app.scene_model.as_ref().filter(|_| app.model_view) else { return };
-    ui.label(m.status_line());
+    crate::model_view::status_label(ui, m);
     if m.open_edges() > 0 {
         let c = crate::model_view::OPEN_EDGE;
         ui.colored_label(Color32::from_rgb(c[0], c[1], c[2]), "open edges drawn in red");
@@ -240,8 +244,9 @@ fn model_ui(ui: &mut Ui, app: &mut EditorApp) {
         ui.colored_label(Color32::RED, format!("left out: {}", l.error));
     }
     if let Some(t) = &m.tess {
+        let c = if m.strained() { Color32::RED } else { Color32::from_rgb(0xd0, 0x90, 0x20) };
         for w in t.warnings.iter().take(5) {
-            ui.colored_label(Color32::from_rgb(0xd0, 0x90, 0x20), w.to_string());
+            ui.colored_label(c, w.to_string());
         }
     }
 }

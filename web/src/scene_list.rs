@@ -1,7 +1,8 @@
 //! Scenes in the editor (#16 item 6, #19 item 1): a scene file (a JSON scene, the ɴsɪ stream,
 //! RIB, OBJ free-form, USD `.usda`; by its extension) read by the core's
-//! [`nurbs_patch::formats::read_scene`], its patches listed with name, validity and triangle
-//! count, one of them edited at a time, and the scene written by the core's
+//! [`nurbs_patch::formats::read_scene`], its patches listed with name and validity (their
+//! triangle counts are the model's: [`crate::model_view::Model::triangles_of`]), one of them
+//! edited at a time, and the scene written by the core's
 //! [`nurbs_patch::formats::write_scene`] in its own format or any other, with the writer's
 //! warnings (where a format cannot say what the patch says).
 
@@ -9,9 +10,7 @@ use nurbs_patch::formats::{self, Format};
 use nurbs_patch::scene::{Scene, ScenePatch};
 use nurbs_patch::RawPatch;
 
-use crate::preview;
-
-/// The editor's meshing settings the list's triangle counts use.
+/// The editor's meshing settings the model view uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeshSettings {
     /// Tolerance as a fraction of the patch's size ([`crate::app::Settings::tolerance_rel`]).
@@ -27,9 +26,7 @@ pub struct Row {
     pub name: String,
     /// Whether the patch validates.
     pub valid: bool,
-    /// Triangles at the editor's tolerance and smallest angle (0 when invalid or not meshed).
-    pub triangles: usize,
-    /// The first error (validation or tessellation), if any.
+    /// The first error (reading or validation), if any.
     pub error: Option<String>,
     /// The core's warnings: how the reader mapped the file's data (a skipped RIB parameter, a
     /// derived trim sense), then validation's.
@@ -57,7 +54,7 @@ impl SceneDoc {
     ///
     /// # Errors
     /// The reader's message when the file is a scene format that cannot be read.
-    pub fn open(file_name: &str, text: &str, mesh: MeshSettings) -> Option<Result<Self, String>> {
+    pub fn open(file_name: &str, text: &str) -> Option<Result<Self, String>> {
         let format = Format::from_path(file_name).unwrap_or(Format::Json);
         let scene = match formats::read_scene(text, format) {
             Ok(s) => s,
@@ -72,8 +69,16 @@ impl SceneDoc {
         if scene.patches.is_empty() || (single && format == Format::Json) {
             return None;
         }
-        let rows = scene.patches.iter().map(|p| row(p, mesh)).collect();
-        Some(Ok(SceneDoc { file_name: file_name.to_owned(), format, scene, rows, active: 0 }))
+        Some(Ok(SceneDoc::new(file_name, scene, 0)))
+    }
+
+    /// The scene `scene` of the file `file_name` (its format by the extension, JSON when it
+    /// has none the core knows) with patch `active` in the editor.
+    #[must_use]
+    pub fn new(file_name: &str, scene: Scene, active: usize) -> Self {
+        let format = Format::from_path(file_name).unwrap_or(Format::Json);
+        let rows = scene.patches.iter().map(row).collect();
+        SceneDoc { file_name: file_name.to_owned(), format, scene, rows, active }
     }
 
     /// The attributes of patch `k`.
@@ -83,10 +88,10 @@ impl SceneDoc {
     }
 
     /// Stores the editor's document as the active patch and refreshes its row.
-    pub fn store(&mut self, raw: &RawPatch, mesh: MeshSettings) {
+    pub fn store(&mut self, raw: &RawPatch) {
         if let Some(p) = self.scene.patches.get_mut(self.active) {
             if put(p, raw) {
-                self.rows[self.active] = row(p, mesh);
+                self.rows[self.active] = row(p);
             }
         }
     }
@@ -141,24 +146,18 @@ fn put(p: &mut ScenePatch, raw: &RawPatch) -> bool {
     true
 }
 
-fn row(p: &ScenePatch, mesh: MeshSettings) -> Row {
+fn row(p: &ScenePatch) -> Row {
     let name = if p.name.is_empty() { "(unnamed)".to_owned() } else { p.name.clone() };
     let strings = |ws: &[nurbs_patch::Warning]| ws.iter().map(ToString::to_string).collect();
     if let Some(e) = p.read_errors.first() {
         let warnings = strings(&p.read_warnings);
-        return Row { name, valid: false, triangles: 0, error: Some(e.to_string()), warnings };
+        return Row { name, valid: false, error: Some(e.to_string()), warnings };
     }
     match p.validate() {
-        Ok(patch) => {
-            let tol = mesh.tolerance_rel * preview::model_size(&patch);
-            let m = preview::mesh(&patch, tol, mesh.min_angle);
-            let warnings = strings(patch.warnings());
-            Row { name, valid: true, triangles: m.triangle_count(), error: m.error, warnings }
-        }
+        Ok(patch) => Row { name, valid: true, error: None, warnings: strings(patch.warnings()) },
         Err(report) => Row {
             name,
             valid: false,
-            triangles: 0,
             error: report.errors.first().map(ToString::to_string),
             warnings: strings(&report.warnings),
         },

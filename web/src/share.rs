@@ -2,9 +2,10 @@
 //! `#s=<base64url(deflate(JSON))>` (raw deflate, RFC 1951, by `miniz_oxide`; base64url without
 //! padding, RFC 4648 §5).
 //!
-//! The JSON is a [`Link`]: a format version, the patches as attribute-form JSON values (one
-//! today; a list so that a scene's link has the same form) with the active one, and the
-//! persisted [`Settings`] (tolerance, smallest angle, 3D layers, camera, analysis shading, ...).
+//! The JSON is a [`Link`]: a format version, the patches as attribute-form JSON values (one for
+//! a lone patch; every patch of an open scene, with the scene's file name and whether the model
+//! view is on) with the active one, and the persisted [`Settings`] (tolerance, smallest angle,
+//! 3D layers, camera, analysis shading, ...).
 //! Numbers are written with shortest round-trip formatting, so a link restores the document
 //! exactly. Links longer than [`MAX_LINK_CHARS`] are refused with a message saying to save the
 //! JSON instead.
@@ -42,12 +43,18 @@ pub struct LinkPatch {
 pub struct Link {
     /// Format version ([`VERSION`]).
     pub v: u32,
-    /// The patches (one until the editor opens scenes).
+    /// The patches: one, or every patch of the open scene (in its order).
     pub patches: Vec<LinkPatch>,
     /// Index of the patch being edited.
     pub active: usize,
     /// The view settings (`patch_json` empty: the document is in `patches`).
     pub settings: Settings,
+    /// The open scene's file name (its format by the extension); empty for a lone patch.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub scene: String,
+    /// Whether the model view is on (a scene's link).
+    #[serde(default)]
+    pub model_view: bool,
 }
 
 /// Why a link could not be made or read.
@@ -85,13 +92,15 @@ impl Link {
         if !doc.is_object() {
             return Err(LinkError::Damaged("the document is not a JSON object".into()));
         }
+        Ok(Link::new(vec![LinkPatch { name: name.into(), doc }], 0, settings))
+    }
+
+    /// A link of `patches` (patch `active` edited) with `settings`, a lone patch's until
+    /// [`Link::scene`] is set.
+    #[must_use]
+    pub fn new(patches: Vec<LinkPatch>, active: usize, settings: &Settings) -> Link {
         let settings = Settings { patch_json: String::new(), ..settings.clone() };
-        Ok(Link {
-            v: VERSION,
-            patches: vec![LinkPatch { name: name.into(), doc }],
-            active: 0,
-            settings,
-        })
+        Link { v: VERSION, patches, active, settings, scene: String::new(), model_view: false }
     }
 
     /// The fragment (without `#`): `s=` and the compressed, encoded JSON.

@@ -62,7 +62,13 @@ fn rib_obj_and_usd_scenes_open_with_the_cores_patches() {
         let names: Vec<&str> = core.patches.iter().map(|p| p.name.as_str()).collect();
         assert!(names.len() >= 2, "{name}: {names:?}");
         assert_eq!(doc.rows.iter().map(|r| r.name.as_str()).collect::<Vec<_>>(), names, "{name}");
-        assert!(doc.rows.iter().all(|r| r.valid && r.triangles > 0), "{name}: {:?}", doc.rows);
+        assert!(doc.rows.iter().all(|r| r.valid), "{name}: {:?}", doc.rows);
+        let m = app.scene_model.as_ref().expect("a model");
+        assert!(
+            (0..names.len()).all(|k| m.triangles_of(k) > Some(0)),
+            "{name}: {}",
+            m.status_line()
+        );
         assert_eq!(app.editor.raw(), &core.patches[0].raw, "{name}: the first patch is edited");
         assert_eq!(app.status, format!("opened {name}: {} patches", names.len()));
         let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();

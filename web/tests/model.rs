@@ -5,8 +5,9 @@
 
 use nurbs_patch::scene::Scene;
 use nurbs_patch::weld;
-use nurbs_patch_editor::app::{Command, EditorApp};
+use nurbs_patch_editor::app::{Command, EditorApp, Settings};
 use nurbs_patch_editor::model_view::{self, Model};
+use nurbs_patch_editor::share::Link;
 use nurbs_patch_editor::{view3d, SCENE_EXAMPLES};
 
 mod support;
@@ -233,4 +234,198 @@ fn clicking_a_patch_in_the_model_edits_it_and_an_edit_remeshes_the_model() {
     app.run(&ctx, Command::LoadExample("bicubic.json".into()));
     assert!(app.model.is_none() && !app.model_shown());
     frame(&ctx, &mut app, vec![]);
+}
+
+fn state(app: &EditorApp) -> serde_json::Value {
+    serde_json::from_str(&app.state_json()).unwrap()
+}
+
+#[test]
+fn the_scene_lists_triangle_counts_are_the_models() {
+    let mut broken: serde_json::Value = serde_json::from_str(scene_text(CLOSED)).unwrap();
+    broken["patches"][1]["attributes"]["uorder"] = serde_json::json!(0);
+    for (name, text) in [
+        (CLOSED, scene_text(CLOSED).to_owned()),
+        (UNSTITCHED, scene_text(UNSTITCHED).to_owned()),
+        ("broken.json", broken.to_string()),
+    ] {
+        let (ctx, mut app) = open(name, &text);
+        for shown in [true, false] {
+            app.model_view = shown;
+            frame(&ctx, &mut app, vec![]);
+            let m = app.scene_model.as_ref().expect("a model, shown or not");
+            let s = state(&app);
+            let rows = s["scenePatches"].as_array().unwrap();
+            for (k, row) in rows.iter().enumerate() {
+                // One source: the core's scene tessellation, patch by patch.
+                let expect = m.triangles_of(k);
+                assert_eq!(row["triangles"].as_u64(), expect.map(|n| n as u64), "{name} {k}");
+                let at = m.scene_index.iter().position(|&i| i == k);
+                assert_eq!(expect, at.map(|a| m.triangles_per_patch()[a]), "{name} {k}");
+                assert_eq!(expect.is_none(), m.left_out.iter().any(|l| l.index == k));
+            }
+        }
+    }
+}
+
+/// The egui text shapes of one frame whose text contains `needle`, with their colours.
+fn texts(ctx: &egui::Context, app: &mut EditorApp, needle: &str) -> Vec<(String, egui::Color32)> {
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1400.0, 900.0))),
+        ..Default::default()
+    };
+    let mut out = ctx.run_ui(input, |ui| app.ui(ui));
+    out.textures_delta.clear();
+    let mut found = Vec::new();
+    for c in &out.shapes {
+        if let egui::Shape::Text(t) = &c.shape {
+            if t.galley.text().contains(needle) {
+                let colour =
+                    t.galley.job.sections.first().map_or(t.fallback_color, |s| s.format.color);
+                found.push((t.galley.text().to_owned(), colour));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn a_strained_weld_shows_its_deviation_and_warning_in_red() {
+    let (ctx, mut app) = open(CLOSED, scene_text(CLOSED));
+    let m = app.scene_model.as_ref().unwrap();
+    assert!(!m.strained(), "{}", m.status_line());
+    assert_eq!(state(&app)["model"]["strained"], false);
+    let lines = texts(&ctx, &mut app, " open edges, deviation ");
+    assert!(!lines.is_empty() && lines.iter().all(|(_, c)| *c != egui::Color32::RED), "{lines:?}");
+    // Pull a corner of the edited patch off the edges it shares: their uses disagree.
+    let p = app.editor.point(0).unwrap();
+    app.editor.set_point(0, [p[0], p[1], p[2] + 0.5, p[3]], None);
+    frame(&ctx, &mut app, vec![]);
+    let m = app.scene_model.as_ref().unwrap();
+    let t = m.tess.as_ref().unwrap();
+    assert!(m.strained() && !t.warnings.is_empty(), "{}", m.status_line());
+    assert!(t.warnings.iter().any(|w| w.message.contains("apart")), "{:?}", t.warnings);
+    assert_eq!(state(&app)["model"]["strained"], true);
+    // The status line (over the view and in the Scene panel) is red, the warning shown in red.
+    let status = m.status_line();
+    let warning = t.warnings[0].to_string();
+    let lines = texts(&ctx, &mut app, " open edges, deviation ");
+    assert!(lines.len() >= 2, "{lines:?}");
+    assert!(lines.iter().all(|(s, c)| *s == status && *c == egui::Color32::RED), "{lines:?}");
+    let shown = texts(&ctx, &mut app, &warning);
+    assert!(shown.iter().any(|(_, c)| *c == egui::Color32::RED), "{warning}: {shown:?}");
+}
+
+/// What a reopened scene must show as the original did: the list, the edited patch, every
+/// patch's attributes, the view settings and the model (mesh, counts, status but its time).
+fn assert_same_scene(a: &EditorApp, b: &EditorApp, what: &str) {
+    let (da, db) = (a.model.as_ref().unwrap(), b.model.as_ref().expect(what));
+    assert_eq!(
+        (&db.file_name, db.format, db.active),
+        (&da.file_name, da.format, da.active),
+        "{what}"
+    );
+    assert_eq!(db.rows, da.rows, "{what}");
+    let (sa, sb) = (da.with_active(a.editor.raw()), db.with_active(b.editor.raw()));
+    for (pa, pb) in sa.patches.iter().zip(&sb.patches) {
+        assert_eq!((&pb.name, &pb.raw), (&pa.name, &pa.raw), "{what}: every patch exactly");
+    }
+    assert_eq!(sa.patches.len(), sb.patches.len());
+    assert_eq!(b.editor.raw(), a.editor.raw(), "{what}");
+    assert_eq!(b.settings_to_save(), a.settings_to_save(), "{what}: settings, camera included");
+    assert!(b.model_shown() && a.model_shown(), "{what}");
+    let (ma, mb) = (a.scene_model.as_ref().unwrap(), b.scene_model.as_ref().unwrap());
+    let (ta, tb) = (&ma.tess.as_ref().unwrap().mesh, &mb.tess.as_ref().unwrap().mesh);
+    assert_eq!(tb.mesh.positions, ta.mesh.positions, "{what}: the same model");
+    assert_eq!(tb.mesh.indices, ta.mesh.indices, "{what}");
+    let (ja, jb) = (state(a), state(b));
+    for key in [
+        "triangles",
+        "vertices",
+        "trianglesPerPatch",
+        "openEdges",
+        "maxDeviation",
+        "tolerance",
+        "strained",
+        "sceneIndex",
+    ] {
+        assert_eq!(jb["model"][key], ja["model"][key], "{what}: model.{key}");
+    }
+    for key in ["scenePatches", "sceneActive", "sceneFormat", "name", "camera", "points"] {
+        assert_eq!(jb[key], ja[key], "{what}: {key}");
+    }
+}
+
+#[test]
+fn a_scenes_link_reopens_the_whole_scene_and_the_same_model() {
+    let (ctx, mut app) = open(CLOSED, scene_text(CLOSED));
+    app.run(&ctx, Command::PickPatch(2));
+    let p = app.editor.point(1).unwrap();
+    app.editor.set_point(1, [p[0] + 0.01, p[1], p[2], p[3]], None);
+    app.settings.camera.yaw = 0.75;
+    app.settings.camera.distance *= 0.8;
+    app.settings.tolerance_rel = 2.0e-3;
+    frame(&ctx, &mut app, vec![]);
+    app.run(&ctx, Command::CopyLink);
+    frame(&ctx, &mut app, vec![]);
+    let frag = app.link.clone().expect("a link");
+    let link = Link::from_fragment(&frag).unwrap().unwrap();
+    assert_eq!((link.patches.len(), link.active), (read(scene_text(CLOSED)).patches.len(), 2));
+    assert_eq!((link.scene.as_str(), link.model_view), (CLOSED, true));
+    // A fresh page opened on the link, and an open editor the link is pasted into.
+    let ctx2 = egui::Context::default();
+    let mut fresh = EditorApp::from_link(&frag, Settings::default());
+    let (ctx3, mut pasted) = open(UNSTITCHED, scene_text(UNSTITCHED));
+    pasted.run(&ctx3, Command::OpenLink(frag.clone()));
+    for _ in 0..2 {
+        frame(&ctx2, &mut fresh, vec![]);
+        frame(&ctx3, &mut pasted, vec![]);
+    }
+    assert_same_scene(&app, &fresh, "a fresh page");
+    assert_same_scene(&app, &pasted, "a pasted link");
+    // The model view off travels too; a lone patch's link leaves the scene.
+    app.model_view = false;
+    frame(&ctx, &mut app, vec![]);
+    app.run(&ctx, Command::CopyLink);
+    let off = EditorApp::from_link(app.link.as_ref().unwrap(), Settings::default());
+    assert!(off.model.is_some() && !off.model_view);
+    app.run(&ctx, Command::LoadExample("bicubic.json".into()));
+    app.run(&ctx, Command::CopyLink);
+    pasted.run(&ctx3, Command::OpenLink(app.link.clone().unwrap()));
+    assert!(pasted.model.is_none(), "a lone patch's link");
+    assert_eq!(pasted.editor.raw(), app.editor.raw());
+}
+
+#[test]
+fn a_scene_too_large_for_a_link_says_so() {
+    // Patches whose digits do not compress: each fits a link alone, the scene of them does not.
+    let n = 12;
+    let patch = |s: usize| {
+        let noise = |k: usize| 1e-5 * ((k + 1000 * s) as f64 * 0.618_033_988_749_895).fract();
+        let mut pts = Vec::new();
+        for k in 0..n * n {
+            let (i, j) = ((k / n) as f64, (k % n) as f64);
+            let m = (n - 1) as f64;
+            pts.extend_from_slice(&[
+                j / m + noise(3 * k),
+                i / m + noise(3 * k + 1),
+                noise(3 * k + 2),
+            ]);
+        }
+        let knots: Vec<f64> = (0..n + 4).map(|k| (k.clamp(3, n) - 3) as f64).collect();
+        serde_json::json!({"nu": n, "nv": n, "uorder": 4, "vorder": 4, "uknot": knots, "vknot": knots, "P": pts})
+    };
+    let one = Link::single("one", &patch(0).to_string(), &Settings::default()).unwrap();
+    assert!(one.to_fragment().is_ok(), "one patch fits");
+    let patches: Vec<_> = (0..6)
+        .map(|k| serde_json::json!({"name": format!("p{k}"), "attributes": patch(7 * k)}))
+        .collect();
+    let text = serde_json::json!({ "patches": patches }).to_string();
+    let (ctx, mut app) = open("big.json", &text);
+    assert_eq!(app.model.as_ref().unwrap().rows.len(), 6);
+    app.run(&ctx, Command::CopyLink);
+    let e = app.link.clone().expect_err("too large");
+    assert!(e.contains("too large for a link") && e.contains("save the JSON"), "{e}");
+    assert_eq!(app.status, e);
+    assert_eq!(state(&app)["linkError"], e.as_str());
 }

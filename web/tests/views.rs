@@ -508,11 +508,16 @@ fn a_scene_lists_its_patches_and_saves_the_edited_one() {
     app.run(&ctx, cmd);
     let doc = app.model.as_ref().expect("a scene");
     assert_eq!(doc.rows.iter().map(|r| r.name.as_str()).collect::<Vec<_>>(), names);
-    assert!(doc.rows.iter().all(|r| r.valid && r.triangles > 0), "{:?}", doc.rows);
+    assert!(doc.rows.iter().all(|r| r.valid), "{:?}", doc.rows);
     assert_eq!(app.editor.raw(), doc.raw(0).unwrap(), "the first patch is edited");
     frame(&ctx, &mut app, vec![]);
-    let doc = app.model.as_ref().unwrap();
-    assert_eq!(app.mesh.triangle_count(), doc.rows[0].triangles, "the list meshes as the view");
+    // The list's triangle counts are the model's (one source: the core's scene tessellation).
+    let state: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
+    let listed: Vec<u64> = (0..names.len())
+        .map(|k| state["scenePatches"][k]["triangles"].as_u64().expect("a count"))
+        .collect();
+    assert!(listed.iter().all(|&n| n > 0), "{listed:?}");
+    assert_eq!(state["model"]["trianglesPerPatch"], serde_json::json!(listed));
     // Pick patch 1, move a control point, save: the scene holds the edit, patch 0 is unchanged.
     app.run(&ctx, nurbs_patch_editor::app::Command::PickPatch(1));
     assert_eq!(app.model.as_ref().unwrap().active, 1);

@@ -15,15 +15,13 @@ impl EditorApp {
         self.model_view && self.model.is_some()
     }
 
-    /// Re-meshes the model when it is shown and the scene (with the document being edited as
-    /// its active patch), the tolerance or the smallest angle changed; rebuilds its GPU data
-    /// when the model or the selected patch changed. While a pointer button is down (a drag of
-    /// a control point or a slider) the model keeps its last mesh and is re-meshed when the
-    /// drag ends: meshing a whole scene takes longer than a frame.
+    /// Re-meshes the model when a scene is open (shown or not: the scene's list shows its
+    /// triangle counts) and the scene (with the document being edited as its active patch),
+    /// the tolerance or the smallest angle changed; rebuilds its GPU data when it is shown and
+    /// the model or the selected patch changed. While a pointer button is down (a drag of a
+    /// control point or a slider) the model keeps its last mesh and is re-meshed when the drag
+    /// ends: meshing a whole scene takes longer than a frame.
     pub fn refresh_model(&mut self) {
-        if !self.model_shown() {
-            return;
-        }
         let Some(doc) = self.model.as_ref() else { return };
         let key = (
             self.scene_generation,
@@ -46,6 +44,9 @@ impl EditorApp {
                 self.model_built = Some((scene, settings));
                 self.model_rev += 1;
             }
+        }
+        if !self.model_shown() {
+            return;
         }
         if self.model_fit_pending {
             if let Some((lo, hi)) = self.scene_model.as_ref().and_then(Model::bounds) {
@@ -108,7 +109,10 @@ impl EditorApp {
         let r = frame.show(&mut child, |ui| {
             ui.horizontal_wrapped(|ui| {
                 ui.strong("Model");
-                ui.label(m.status_line());
+                model_view::status_label(ui, m);
+                if let Some(w) = m.tess.as_ref().and_then(|t| t.warnings.first()) {
+                    ui.colored_label(egui::Color32::RED, w.to_string());
+                }
                 let names = self.model.as_ref().map(|d| &d.rows);
                 let hover = self.model_hover.and_then(|k| names.and_then(|r| r.get(k)));
                 if let Some(row) = hover {
@@ -142,6 +146,7 @@ impl EditorApp {
             "status": m.status_line(),
             "leftOut": m.left_out.iter().map(|l| serde_json::json!({"index": l.index, "name": l.name, "error": l.error})).collect::<Vec<_>>(),
             "warnings": m.tess.as_ref().map_or(0, |t| t.warnings.len()),
+            "strained": m.strained(),
             "hover": self.model_hover,
         })
     }
