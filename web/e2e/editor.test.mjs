@@ -487,7 +487,119 @@ async function sceneFormatChecks() {
   await openSceneExample('gallery.usda');
   await listed('gallery.usda', 'usda');
 }
-async function sceneLinkChecks() {}
+// A scene's link made here: every patch of `scene` (a JSON scene) with patch `active` edited.
+function sceneLinkOf(scene, file, active, settings) {
+  const patches = scene.patches.map((p) => ({ name: p.name, doc: p.attributes }));
+  const link = { v: 1, patches, active, settings, scene: file, model_view: true };
+  return 's=' + zlib.deflateRawSync(Buffer.from(JSON.stringify(link))).toString('base64url');
+}
+const redIn = (png, r) => countColour(png, r, [0xff, 0x00, 0x00], 90);
+// ---- a scene's shareable link (#19 item 4): every patch, the edited one, the model view and
+// the camera; a strained weld's status in red; a scene too large for a link says so ----
+async function sceneLinkChecks() {
+  const file = 'capsule_cylinder.json';
+  const capsule = JSON.parse(fs.readFileSync(path.join(repo, 'examples', 'scenes', file), 'utf8'));
+  await openSceneExample(file);
+  for (let attempt = 0; attempt < 3 && (await state()).sceneActive !== 2; attempt++) {
+    await page.mouse.click(...center(await stableRect('scene_patch_2')));
+    for (let i = 0; i < 20 && (await state()).sceneActive !== 2; i++) await frames(1);
+  }
+  let s = await state();
+  // Orbit a little from the view's background (no handle near), so the camera is not the fit.
+  const v = s.rects.view3d, [bx, by] = [v[0] + 24, v[1] + v[3] - 90];
+  const cam0 = JSON.stringify(s.camera);
+  await page.mouse.move(bx, by);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; i++) { await page.mouse.move(bx + 8 * i, by); await page.waitForTimeout(30); }
+  await page.mouse.up();
+  await page.mouse.move(2, 890);
+  await frames(3);
+  s = await state();
+  check(s.sceneActive === 2 && JSON.stringify(s.camera) !== cam0 && !s.model.strained, `${file}: patch 2 edited, the camera orbited (${cam0} -> ${JSON.stringify(s.camera)}; ${s.model.status})`);
+  const img1 = await shot('43-scene-link-before.png');
+  check(redIn(img1, s.rects.model_status) < 10, `an unstrained model's status line is not red (${redIn(img1, s.rects.model_status)} red pixels)`);
+  const revBefore = s.revision;
+  await page.mouse.click(...center(await openMenu('menu_file', 'file_link')));
+  await waitFor(() => window.__nurbsEditor.link, 'the scene link');
+  await frames(3);
+  s = await state();
+  check(s.revision === revBefore && s.sceneActive === 2, 'the link put in the address bar is not opened again');
+  const link = JSON.parse(zlib.inflateRawSync(Buffer.from(s.link.slice(2), 'base64url')));
+  check(link.scene === file && link.patches.length === capsule.patches.length && link.active === 2 && link.model_view,
+    `the link holds the scene (${link.scene}, ${link.patches.length} patches, active ${link.active}, model view ${link.model_view}; ${s.link.length} characters)`);
+  const ctx2Dir = fs.mkdtempSync(path.join(os.tmpdir(), 'nurbs-editor-chromium-3-'));
+  const ctx2 = await chromium.launchPersistentContext(ctx2Dir, launchOptions);
+  try {
+    const p2 = ctx2.pages()[0] ?? await ctx2.newPage();
+    await p2.goto(`${base}#${s.link}`);
+    await p2.waitForFunction(() => window.__nurbsEditor && window.__nurbsEditor.ready && window.__nurbsEditor.model.shown, null, { timeout: 60000 });
+    await p2.waitForTimeout(500);
+    await p2.mouse.move(2, 890);
+    await p2.waitForTimeout(300);
+    const s2 = await p2.evaluate(() => window.__nurbsEditor);
+    const keys = ['scenePatches', 'sceneActive', 'sceneFormat', 'name', 'camera', 'points', 'toleranceRel', 'minAngle'];
+    const mkeys = ['patches', 'sceneIndex', 'vertices', 'triangles', 'trianglesPerPatch', 'openEdges', 'closed', 'maxDeviation', 'tolerance', 'strained'];
+    const differ = keys.filter((k) => JSON.stringify(s2[k]) !== JSON.stringify(s[k]))
+      .concat(mkeys.filter((k) => JSON.stringify(s2.model[k]) !== JSON.stringify(s.model[k])).map((k) => `model.${k}`));
+    check(differ.length === 0, `the link reopens the scene and its model in a fresh profile (differs: ${differ.join(', ') || 'nothing'}; ${s2.model.status})`);
+    const img2 = PNG.sync.read(await p2.screenshot({ path: path.join(artifacts, '43-scene-link-reopened.png') }));
+    // The side panel keeps the width earlier, wider documents gave it (egui's layout memory,
+    // not a view setting): the pictures compare only when the views are laid out alike.
+    if (JSON.stringify(s2.rects.view3d) === JSON.stringify(s.rects.view3d)) {
+      const ch = changedShare(img1, img2, s.rects.view3d);
+      check(ch < 0.02, `the reopened model view looks the same (${(100 * ch).toFixed(2)}% of its pixels differ)`);
+    } else {
+      console.log(`     (the fresh page's 3D view is at ${s2.rects.view3d.map(Math.round)}, this one's at ${s.rects.view3d.map(Math.round)}: pictures compared in this page below)`);
+    }
+  } finally {
+    await ctx2.close();
+    fs.rmSync(ctx2Dir, { recursive: true, force: true });
+  }
+  // Another scene, then the link pasted into this page: the same scene and picture again.
+  await openSceneExample('gallery.json');
+  const r0 = (await state()).model.rev;
+  // Copy link left it in the address bar: the same fragment again would be no hashchange.
+  await page.evaluate(() => { location.hash = ''; });
+  await frames(2);
+  await page.evaluate((f) => { location.hash = f; }, s.link);
+  await waitFor((r) => window.__nurbsEditor.model.rev > r && window.__nurbsEditor.sceneActive === 2, 'the pasted scene link', 60000, r0);
+  await page.mouse.move(2, 890);
+  await frames(3);
+  const s3 = await state();
+  const img4 = await shot('43-scene-link-pasted.png');
+  const ch4 = changedShare(img1, img4, s.rects.view3d);
+  check(s3.name === s.name && JSON.stringify(s3.camera) === JSON.stringify(s.camera) && JSON.stringify(s3.scenePatches) === JSON.stringify(s.scenePatches) && ch4 < 0.02,
+    `the link pasted into the address bar reopens it here (${s3.name}; ${(100 * ch4).toFixed(2)}% of the view's pixels differ)`);
+  // A strained weld (one patch's corner pulled off the edges it shares), opened from a link.
+  const strained = structuredClone(capsule);
+  const a0 = strained.patches[0].attributes;
+  (a0.P ?? a0.Pw)[2] += 5;
+  const rev = (await state()).model.rev;
+  await page.evaluate((f) => { location.hash = f; }, sceneLinkOf(strained, 'strained.json', 0, { camera: s.camera, fit_pending: false }));
+  await waitFor((r) => window.__nurbsEditor.model.rev > r && window.__nurbsEditor.name.startsWith('strained.json'), 'the strained scene', 60000, rev);
+  await frames(3);
+  s = await state();
+  const img3 = await shot('44-model-strained.png');
+  const red = redIn(img3, s.rects.model_status);
+  check(s.model.strained && s.model.warnings > 0 && s.model.maxDeviation > s.model.tolerance && red > 40,
+    `a strained weld: the status line and the core's warning in red (${red} red pixels; ${s.model.status})`);
+  // Too large for a link: a scene of two 30 x 30 patches whose digits do not compress.
+  const n = 30, knots = Array.from({ length: n + 4 }, (_, k) => Math.min(Math.max(k - 3, 0), n - 3));
+  const noisy = (seed) => {
+    const P = [];
+    const noise = (k) => 1e-5 * (((k + 7919 * seed) * 0.618033988749895) % 1);
+    for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) { const k = 3 * (i * n + j); P.push(j / (n - 1) + noise(k), i / (n - 1) + seed + noise(k + 1), noise(k + 2)); }
+    return { nu: n, nv: n, uorder: 4, vorder: 4, uknot: knots, vknot: knots, P };
+  };
+  const bigPath = path.join(os.tmpdir(), `big-scene-${process.pid}.json`);
+  fs.writeFileSync(bigPath, JSON.stringify({ patches: [0, 1].map((k) => ({ name: `noisy_${k}`, attributes: noisy(k) })) }));
+  await openFile(bigPath);
+  await page.mouse.click(...center(await openMenu('menu_file', 'file_link')));
+  await waitFor(() => window.__nurbsEditor.linkError, 'the too-large message');
+  s = await state();
+  check(s.scenePatches?.length === 2 && /too large for a link/.test(s.linkError) && /too large/.test(s.status), `a scene too large for a link: "${s.status}"`);
+  fs.rmSync(bigPath, { force: true });
+}
 const q3differ = (a, b) => [0, 1, 2].some((c) => a[c] !== b[c]);
 async function modelViewChecks() {
   // The bundled closed model: welded, no open edge, every patch in it.
@@ -982,8 +1094,12 @@ try {
     s = await state();
     const P3 = sceneJson.patches[3].attributes.P;
     const same3 = s.points.length === P3.length / 3 && s.points.every((q, k) => [0, 1, 2].every((c) => q[c] === P3[3 * k + c]));
-    check(s.sceneActive === 3 && s.revision > rev && same3 && s.name.endsWith(names[3]) && s.triangles === s.scenePatches[3].triangles,
-      `clicking ${names[3]} in the list edits it (${s.points.length} points, ${s.triangles} triangles, name "${s.name}")`);
+    check(s.sceneActive === 3 && s.revision > rev && same3 && s.name.endsWith(names[3]),
+      `clicking ${names[3]} in the list edits it (${s.points.length} points, ${s.triangles} triangles at its own tolerance, name "${s.name}")`);
+    // The list's counts are the model's (the scene's tolerance, welded edges), patch by patch.
+    const modelCounts = s.scenePatches.map((p, k) => s.model.trianglesPerPatch[s.model.sceneIndex.indexOf(k)]);
+    check(JSON.stringify(s.scenePatches.map((p) => p.triangles)) === JSON.stringify(modelCounts),
+      `the list's triangle counts are the model view's (${modelCounts.join(', ')})`);
     await shot('35-scene-patch-3.png');
     const saveRect = await stableRect('scene_save');
     const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 15000 }), page.mouse.click(...center(saveRect))]);

@@ -14,7 +14,6 @@ mod imp {
         static OPENED: Rc<RefCell<Vec<(String, String)>>> = Rc::new(RefCell::new(Vec::new()));
         static LAST_URL: RefCell<Option<String>> = const { RefCell::new(None) };
         static CHANGED: RefCell<Option<String>> = const { RefCell::new(None) };
-        static IGNORE: RefCell<Option<String>> = const { RefCell::new(None) };
     }
 
     /// Shows the browser's file picker; the chosen file arrives through [`take_opened`].
@@ -120,10 +119,9 @@ mod imp {
         format!("{base}#{fragment}")
     }
 
-    /// Puts `fragment` in the address bar without a new history entry (and without it counting
-    /// as a link to open).
+    /// Puts `fragment` in the address bar without a new history entry (`replaceState` fires no
+    /// `hashchange`, so it does not count as a link to open; the same link pasted later does).
     pub fn set_fragment(fragment: &str) {
-        IGNORE.with(|i| *i.borrow_mut() = Some(fragment.to_owned()));
         replace_url(&link_url(fragment));
     }
 
@@ -145,8 +143,7 @@ mod imp {
         let ctx = ctx.clone();
         let cb = Closure::<dyn FnMut()>::new(move || {
             let f = fragment();
-            let ours = IGNORE.with(|i| i.borrow().as_deref() == Some(f.as_str()));
-            if !ours && !f.is_empty() {
+            if !f.is_empty() {
                 CHANGED.with(|c| *c.borrow_mut() = Some(f));
                 ctx.request_repaint();
             }
