@@ -14,7 +14,7 @@ const shots = [['21-gaussian.png', 'editor-gaussian.png'], ['22-mean.png', 'edit
   ['28-hover-diagram.png', 'editor-linked.png'],
   ['30-focus-knot.png', 'editor-focus-knot.png']];
 // Whole pages (the panels show what the picture is about).
-for (const [from, to] of [['40-model-closed.png', 'editor-model.png']]) {
+for (const [from, to] of [['40-model-closed.png', 'editor-model.png'], ['41c-formats-docs.png', 'editor-formats.png']]) {
   fs.copyFileSync(path.join(art, from), path.join(repo, 'docs', to));
   console.log(`docs/${to}: the whole page of ${from}`);
 }

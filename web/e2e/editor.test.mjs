@@ -475,6 +475,27 @@ async function sceneFormatChecks() {
     && s.status === `saved gallery.usda with ${warned.length} warnings (Scene panel)` && s.rects.scene_save_warnings,
   `the core's ${warned.length} warnings are shown ("${s.status}"; ${warned.map((w) => w.slice(0, 40)).join(' | ')})`);
   await shot('41-scene-saved-as-usda.png');
+  // The picture of the formats for docs/ (crop.mjs: docs/editor-formats.png): the RIB scene's
+  // trimmed island_in_hole edited, with the model view off (the gallery's patches overlap in
+  // space: together they z-fight), the writer's warnings listed.
+  const pick = names.indexOf('island_in_hole');
+  for (let attempt = 0; attempt < 3 && (await state()).sceneActive !== pick; attempt++) {
+    await page.mouse.click(...center(await stableRect(`scene_patch_${pick}`)));
+    for (let i = 0; i < 20 && (await state()).sceneActive !== pick; i++) await frames(1);
+  }
+  const toggleModel = async (on) => {
+    for (let attempt = 0; attempt < 3 && (await state()).model.shown !== on; attempt++) {
+      await page.mouse.click(...center(await stableRect('model_view')));
+      for (let i = 0; i < 20 && (await state()).model.shown !== on; i++) await frames(1);
+    }
+  };
+  await toggleModel(false);
+  await page.mouse.move(2, 890);
+  await frames(3);
+  s = await state();
+  check(s.sceneActive === pick && !s.model.shown && s.valid && s.senses.length > 0, `the RIB scene's ${names[pick]} edited, the model view off (${s.senses.length} loops)`);
+  await shot('41c-formats-docs.png');
+  await toggleModel(true);
   // The USD file dropped on the page opens as the same scene.
   const dropped = path.join(artifacts, 'gallery.usda');
   fs.writeFileSync(dropped, usda);
