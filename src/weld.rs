@@ -35,7 +35,9 @@
 //! [`WeldWarning`] naming the edge and the patches and are still welded at their mean (then that
 //! patch is meshed to `T / 2` and its deviation can exceed `T` by what the model's own data
 //! disagree), unless they are so far apart (more than a tenth of the edge's length) that they
-//! cannot be the same edge: then they are not welded at all (a warning says so) and stay open.
+//! cannot be the same edge: then they are not welded at all (a warning says so) and stay open,
+//! except at model vertices their ends share with welded edges (a straight seam whose only
+//! vertices are its ends can so stay closed).
 //!
 //! Scenes without stitching attributes (or with `weld` off) are meshed patch by patch as
 //! before and merged ([`SceneMesh::merge`]); nothing is moved or flipped.

@@ -433,6 +433,6 @@ fn uses_that_disagree_are_warned_about() {
     let ps = vec![("a", patch(&a)), ("b", patch(&shifted(0.4)))];
     let t = mesh_scene(&ps, &options(tol));
     assert_eq!(t.stats.welded_edges, 0);
-    assert!(t.warnings[0].to_string().contains("not welded, left open"), "{:?}", t.warnings);
+    assert!(t.warnings[0].to_string().contains("not welded (open there"), "{:?}", t.warnings);
     check_within_tolerance(&t, &ps, tol);
 }

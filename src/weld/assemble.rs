@@ -159,7 +159,8 @@ impl Welds<'_> {
             } else {
                 format!(
                     "its uses are up to {d:.3e} apart (tolerance {:.3e}), too far to be one \
-                     edge: not welded, left open",
+                     edge: not welded (open there, except where its ends are model vertices of \
+                     welded edges)",
                     self.tol
                 )
             };
