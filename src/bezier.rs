@@ -82,6 +82,28 @@ impl Piece {
         }
         (Piece::new(left), Piece::new(right))
     }
+    /// The halves at parameter 1/2, each [`balanced`](Self::balanced).
+    pub fn halves(&self) -> (Piece, Piece) {
+        let (l, r) = self.split();
+        (l.balanced(), r.balanced())
+    }
+    /// The same curve reparametrised so its end weights are equal (homogeneous point `i` scaled
+    /// by `c^i`, `c = (w_0 / w_n)^(1/n)`; the Euclidean control points do not change). Halving
+    /// then halves the curve's geometry too: with a middle weight of 10⁹ beside end weights of 1,
+    /// halving at 1/2 without it took ~30 halvings to resolve the curve near its ends.
+    pub fn balanced(mut self) -> Piece {
+        let n = self.pts.len() - 1;
+        let (w0, wn) = (self.pts[0].z, self.pts[n].z);
+        if n > 0 && w0 != wn {
+            let c = (w0 / wn).powf(1.0 / n as f64);
+            let mut f = 1.0;
+            for p in &mut self.pts {
+                *p *= f;
+                f *= c;
+            }
+        }
+        self
+    }
     /// The total absolute turning of the control polygon (radians): the curve turns no more
     /// (variation diminishing), so below π the piece cannot cross itself.
     pub fn polygon_turning(&self) -> f64 {
@@ -201,6 +223,25 @@ mod tests {
         for s in [0.0, 0.3, 1.0] {
             assert!(eval(&l, s).distance(eval(&ps[1], 0.5 * s)) < 1e-15);
             assert!(eval(&r, s).distance(eval(&ps[1], 0.5 + 0.5 * s)) < 1e-15);
+        }
+    }
+
+    #[test]
+    fn balancing_keeps_the_curve() {
+        let p = Piece::new(vec![
+            DVec3::new(0.0, 0.0, 1.0),
+            DVec3::new(2.0, 6.0, 4.0),
+            DVec3::new(8.0, 2.0, 8.0),
+            DVec3::new(12.0, 0.0, 16.0),
+        ]);
+        let b = p.clone().balanced();
+        assert!((b.pts[0].z - b.pts[3].z).abs() < 1e-12 * b.pts[0].z);
+        assert_eq!((b.lo, b.hi), (p.lo, p.hi));
+        // The same point set: each balanced point lies on the original curve.
+        for s in [0.1, 0.5, 0.9] {
+            let q = eval(&b, s);
+            let d = (0..=10_000).map(|k| eval(&p, k as f64 / 1e4).distance(q)).fold(1.0, f64::min);
+            assert!(d < 1e-3, "{s}: {d}");
         }
     }
 

@@ -90,7 +90,7 @@ fn random_trimmed_patches_mesh_within_tolerance_or_fail_by_name() {
     assert!(meshes * 3 >= cases as usize, "only {meshes} of {cases} cases meshed");
 }
 
-/// Triage helper: prints what the `tessellate`/`eval_grid`/`diagram` generators make of a fuzz input,
+/// Triage helper: prints what the `tessellate`/`eval_grid` (patch, `us`, `vs`)/`diagram` generators make of a fuzz input,
 /// `FUZZ_DECODE=fuzz/artifacts/tessellate/crash-... cargo test --test fuzz_props decode -- --ignored --nocapture`.
 #[test]
 #[ignore = "a tool: set FUZZ_DECODE"]
@@ -104,6 +104,7 @@ fn decode() {
         let _ = gen::patch(&mut u2);
         println!("options {:?}", gen::options(&mut u2));
         println!("us {:?}", gen::params(&mut u, [p.range[0], p.range[1]]));
+        println!("vs {:?}", gen::params(&mut u, [p.range[2], p.range[3]]));
         // As the `diagram` target reads it: the patch, its options, one mutation.
         let mut u3 = Unstructured::new(&data);
         let _ = gen::patch(&mut u3);

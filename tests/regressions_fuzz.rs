@@ -33,6 +33,49 @@ fn gen_options(o: &Value) -> GenOptions {
     }
 }
 
+/// The diagram options of a `diagram` fixture's `options`.
+fn diagram_options(o: &Value) -> DiagramOptions {
+    let layers = Layers::DEFAULT
+        .with_mesh(flag(o, "mesh"))
+        .with_control(flag(o, "control_points"))
+        .with_knots(flag(o, "knots"))
+        .with_text(flag(o, "text"));
+    DiagramOptions::DEFAULT
+        .with_size(
+            num(o, "width").unwrap_or(800.0) as u32,
+            num(o, "height").unwrap_or(800.0) as u32,
+        )
+        .with_margin(num(o, "margin").unwrap_or(12.0) as u32)
+        .with_font_size(num(o, "font_size").unwrap_or(14.0) as f32)
+        .with_aspect(if flag(o, "stretch") { Aspect::Stretch } else { Aspect::Preserve })
+        .with_tolerance(num(o, "tolerance"))
+        .with_layers(layers)
+}
+
+/// Replays a `diagram` fixture through its check, then returns the scene's notes (the
+/// validation errors of an invalid patch drawn with `draw_invalid`, the fill's notes).
+fn diagram_notes(name: &str) -> Vec<String> {
+    assert_replays(name);
+    let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect(&path)).expect(&path);
+    let json = serde_json::to_string(&f["patch"]).expect("patch");
+    let o = diagram_options(&f["options"]);
+    let scene = match nurbs_patch::Patch::from_json(&json) {
+        Ok(p) => nurbs_patch::diagram::build_scene(&p, &o),
+        Err(_) => {
+            let (raw, _) = nurbs_patch::json::raw_from_json_str(&json).expect("raw patch");
+            nurbs_patch::diagram::build_raw_scene(&raw, &o)
+        }
+    };
+    scene.expect("scene").notes
+}
+
+/// Whether some note starts with `prefix`.
+fn has_note(notes: &[String], prefix: &str) -> bool {
+    notes.iter().any(|n| n.starts_with(prefix))
+}
+
 /// Replays one fixture; `Err` is the broken invariant.
 fn replay(name: &str) -> Result<(), String> {
     let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -44,22 +87,7 @@ fn replay(name: &str) -> Result<(), String> {
     match f["target"].as_str() {
         Some("tessellate") => check::tessellation(&json, &gen_options(o)).map(drop),
         Some("diagram") => {
-            let layers = Layers::DEFAULT
-                .with_mesh(flag(o, "mesh"))
-                .with_control(flag(o, "control_points"))
-                .with_knots(flag(o, "knots"))
-                .with_text(flag(o, "text"));
-            let d = DiagramOptions::DEFAULT
-                .with_size(
-                    num(o, "width").unwrap_or(800.0) as u32,
-                    num(o, "height").unwrap_or(800.0) as u32,
-                )
-                .with_margin(num(o, "margin").unwrap_or(12.0) as u32)
-                .with_font_size(num(o, "font_size").unwrap_or(14.0) as f32)
-                .with_aspect(if flag(o, "stretch") { Aspect::Stretch } else { Aspect::Preserve })
-                .with_tolerance(num(o, "tolerance"))
-                .with_layers(layers);
-            check::diagram(&json, &d, flag(o, "draw_invalid")).map(drop)
+            check::diagram(&json, &diagram_options(o), flag(o, "draw_invalid")).map(drop)
         }
         Some("eval_grid") => {
             let list = |k: &str| -> Vec<f64> {
@@ -98,11 +126,10 @@ fn diagram_fill_tolerance_2e_14_of_size() {
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
 /// point, 31 trim control points in all): the exact self-crossing test (`validate::loops`)
-/// halves the touching pieces to floating-point flatness, 0.78 s CPU in a release build (a loop
-/// of 10^6 segments takes ~0.5 s); this debug test took 180 s (wall, load 20). Handed to arch
-/// (validate/loops.rs); bounded at 1 s.
+/// halved the pieces beside a flat one to floating-point flatness, 0.78 s CPU in a release
+/// build, 180 s in this debug test (load 20). Since a flat piece is compared by its chord's
+/// line (the RIB finds of `tests/regressions_scene.rs`) it takes milliseconds.
 #[test]
-#[ignore = "open find, slow validation, handed to arch: run with --ignored"]
 fn validate_collapsed_cubic_spans_slow() {
     let t0 = std::time::Instant::now();
     assert_replays("validate-collapsed-cubic-spans-slow");
@@ -195,4 +222,170 @@ fn tess_loop_thinner_than_merge_distance() {
 #[test]
 fn tess_thin_loop_across_hole() {
     assert!(assert_meshes("tess-thin-loop-across-hole") > 0);
+}
+
+// Finds of the nine-target campaign (2026-12-22, 30 minutes per target, main at ffc671a).
+
+/// Fill tolerance 4.4e-8 (1.6e-12 of the patch's size) with two loops of long constant-u
+/// edges: over 120 s alone. The region fill flattened to its 2^20-point budget, then merging
+/// points across loops scanned every point within the merge distance in u, O(n²) on a
+/// constant-u edge. The merge now looks only at a run of v in its u column, and the fill
+/// flattens to at most one point per plot pixel, with a note.
+#[test]
+fn diagram_constant_u_edges_fine_tolerance() {
+    let notes = diagram_notes("diagram-constant-u-edges-fine-tolerance");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// An active u range 4 ulps wide at the automatic tolerance (142 x 103 pixels, mesh layer): the
+/// region fill's 3D criterion cannot be met, so it spent the whole 2^20-point budget (0.32 s,
+/// 118 MB in release). Now one point per plot pixel; the mesh is refused by name.
+#[test]
+fn diagram_u_range_4_ulps_region_fill() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-region-fill");
+    assert!(has_note(&notes, "kept-region fill unavailable: tolerance:"), "{notes:?}");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// The same kind of 4-ulp u range on an image 3 pixels wide: the fill flattens to the minimum
+/// of 4096 points.
+#[test]
+fn diagram_u_range_4_ulps_width_3() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-width-3");
+    assert!(
+        has_note(
+            &notes,
+            "kept-region fill coarser than its tolerance: loops flattened to 4096 points"
+        ),
+        "{notes:?}"
+    );
+}
+
+/// A 4-ulp u range without the mesh layer: the region fill alone spent the 2^20 points.
+#[test]
+fn diagram_u_range_4_ulps_no_mesh() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-no-mesh");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// An invalid patch drawn with `draw_invalid` whose vertical trim line is traversed unevenly:
+/// the drawn curve's sampling compared the curve's midpoint with the chord's, which never meet
+/// on such a line, so it took the 200,000-point cap and stroking it took a second (release).
+/// The sampling now measures the distance to the chord; the errors are listed.
+#[test]
+fn diagram_uneven_straight_trim_line_62e13a() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-62e13a");
+    assert!(has_note(&notes, "vknot[0]: knot 1 is repeated 7 times"), "{notes:?}");
+}
+
+/// The same with a horizontal line, in a patch whose loops 2 and 5 cross themselves.
+#[test]
+fn diagram_uneven_straight_trim_line_48bb4b() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-48bb4b");
+    assert!(has_note(&notes, "trimcurves: loop 2 crosses itself"), "{notes:?}");
+}
+
+/// A mutation of `diagram_uneven_straight_trim_line_48bb4b`.
+#[test]
+fn diagram_uneven_straight_trim_line_d28b08() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-d28b08");
+    assert!(has_note(&notes, "trimcurves: loop 5 crosses itself"), "{notes:?}");
+}
+
+/// Another of that family (0.2 s to render in release before).
+#[test]
+fn diagram_uneven_straight_trim_line_13a9ee() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-13a9ee");
+    assert!(has_note(&notes, "trimcurves: loop 2 crosses itself"), "{notes:?}");
+}
+
+/// The validation errors of a fixture's patch (empty when it is valid).
+fn validation_errors(name: &str) -> Vec<String> {
+    let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect(&path)).expect(&path);
+    match nurbs_patch::Patch::from_json(&f["patch"].to_string()) {
+        Ok(_) => Vec::new(),
+        Err(nurbs_patch::Error::Invalid(r)) => r.errors.iter().map(ToString::to_string).collect(),
+        Err(e) => vec![e.to_string()],
+    }
+}
+
+/// Replays a fixture (its target's check) and asserts which loops validation names as crossing
+/// themselves (none: the patch is valid).
+fn assert_self_crossing_loops(name: &str, loops: &[usize]) {
+    assert_replays(name);
+    let errors = validation_errors(name);
+    let want: Vec<String> =
+        loops.iter().map(|lp| format!("trimcurves: loop {lp} crosses itself near")).collect();
+    assert_eq!(errors.len(), want.len(), "{errors:?}");
+    for (e, w) in errors.iter().zip(&want) {
+        assert!(e.starts_with(w.as_str()), "{errors:?}");
+    }
+}
+
+/// `eval_grid` slow-unit-3f2a1f (0.75 s CPU alone in the fuzz build; 31 loops, loops 6, 21, 28 cross themselves): reading the
+/// patch spent its time in the self-crossing test, halving curved pieces beside a flat piece
+/// (a segment, or a piece flat to floating-point resolution), whose box they all overlapped,
+/// to flatness. A flat piece is now compared by the line of its chord (`validate::loops`). The
+/// eight other `eval_grid` finds of the campaign were the same.
+#[test]
+fn validate_arc_beside_flat_piece_3f2a1f() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-3f2a1f", &[6, 21, 28]);
+}
+
+/// `eval_grid` slow-unit-99fa34 (1.36 s CPU in the fuzz build; 46 loops, loops 5, 24, 35 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_99fa34() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-99fa34", &[5, 24, 35]);
+}
+
+/// `eval_grid` slow-unit-c0607c (1.14 s CPU in the fuzz build; 8 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c0607c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c0607c", &[]);
+}
+
+/// `eval_grid` slow-unit-e89c8e (1.98 s CPU in the fuzz build; 3 loops, loop 2 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_e89c8e() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-e89c8e", &[2]);
+}
+
+/// `eval_grid` timeout-373ef2 (2.06 s CPU in the fuzz build; 36 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_373ef2() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-373ef2", &[]);
+}
+
+/// `eval_grid` timeout-4053dd (1.1 s CPU in the fuzz build; 7 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_4053dd() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-4053dd", &[]);
+}
+
+/// `eval_grid` timeout-87a679 (2.73 s CPU in the fuzz build; 41 loops, loops 2, 8, 19, 22 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_87a679() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-87a679", &[2, 8, 19, 22]);
+}
+
+/// `eval_grid` timeout-cf7168 (1.68 s CPU in the fuzz build; 26 loops, loops 8, 19, 20, 23 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_cf7168() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-cf7168", &[8, 19, 20, 23]);
+}
+
+/// `eval_grid` timeout-d9209b (1.84 s CPU in the fuzz build; 3 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_d9209b() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-d9209b", &[]);
 }

@@ -53,3 +53,29 @@ fn usda_unterminated_triple_quoted_string() {
     let e = read_scene(&text, Format::Usda).unwrap_err().to_string();
     assert!(e.contains("line 3, column 3") && e.contains("unterminated string"), "{e}");
 }
+
+/// A `TrimCurve` circle whose middle control point has weight 7.8e8 (a mutated 0.707): that
+/// arc is a hairpin, two nearly straight branches meeting at a point, and one branch crosses
+/// the next arc. The self-crossing test halved the arc beside the flat branch to floating-point
+/// flatness, every half overlapping the branch's box (2.3 million pair tests, 3.7 s debug,
+/// ~1 s release CLI `validate`; scene_rib slow-unit-7c140ba2). Now a flat piece is compared by
+/// the line of its chord, and halves are reparametrised to equal end weights: 32 pair tests.
+#[test]
+fn rib_heavy_weight_hairpin_beside_arc() {
+    let scene = replay("rib-heavy-weight-hairpin-beside-arc.rib", Format::Rib);
+    let lines = scene.validate().error_lines();
+    let crossing =
+        |lp: usize| format!("patch_0: trimcurves (line 6): loop {lp} crosses itself near");
+    assert!(lines.iter().any(|l| l.starts_with(&crossing(1))), "{lines:?}");
+    assert!(lines.iter().any(|l| l.starts_with(&crossing(0))), "{lines:?}");
+}
+
+/// The same kind of input with trim weights 10001.77 and 7001.76 (scene_rib slow-unit-db4a355b,
+/// 2.1 s in the fuzz build): loop 0 crosses itself, found in 27 pair tests.
+#[test]
+fn rib_heavy_weights_loop_crosses_itself() {
+    let scene = replay("rib-heavy-weights-loop-crosses-itself.rib", Format::Rib);
+    let lines = scene.validate().error_lines();
+    let want = "patch_0: trimcurves (line 6): loop 0 crosses itself near";
+    assert!(lines.iter().any(|l| l.starts_with(want)), "{lines:?}");
+}

@@ -11,7 +11,7 @@ use super::scene::{
 };
 use super::{text, Aspect, DiagramOptions, FillSource};
 use crate::model::{Interval, Patch, Sense, TrimCurve};
-use crate::trim::TrimRegion;
+use crate::trim::dist_to_segment2;
 
 /// Chord tolerance of the drawn trim curves, in pixels.
 const CURVE_TOLERANCE_PX: f64 = 0.15;
@@ -117,8 +117,10 @@ fn dense_points(c: &TrimCurve, vp: &Viewport) -> Vec<DVec2> {
         while let Some((t0, p0, t1, p1, depth)) = stack.pop() {
             let tm = 0.5 * (t0 + t1);
             let pm = c.point(tm);
-            let chord_mid = 0.5 * (px(p0) + px(p1));
-            let err = px(pm).distance(chord_mid);
+            // The distance to the chord, not to its midpoint: on a straight piece traversed
+            // unevenly (weights 1e-6 beside 1e6) the midpoints never meet, and the line took
+            // 200,000 points (fuzz find `diagram_invalid_uneven_straight_trim_lines`).
+            let err = dist_to_segment2(px(pm), px(p0), px(p1));
             if depth < 14 && err > CURVE_TOLERANCE_PX && out.len() < MAX_POINTS_PER_CURVE {
                 // Right half first so the left half is processed first.
                 stack.push((tm, pm, t1, p1, depth + 1));
@@ -574,7 +576,9 @@ fn push_fills(scene: &mut Scene, input: &Input<'_>, o: &DiagramOptions, b: &Boun
     if o.layers.fill {
         match (o.fill_source, &kept) {
             (FillSource::Region, _) => {
-                let region = Arc::new(TrimRegion::new(patch, tol));
+                let (region, note) = fill::kept_region(patch, tol, &scene.viewport);
+                scene.notes.extend(note);
+                let region = Arc::new(region);
                 scene.fill_tolerance = Some(region.tolerance());
                 scene.push(
                     Layer::Fill,

@@ -10,6 +10,7 @@ use glam::DVec2;
 use super::scene::Viewport;
 use crate::model::Patch;
 use crate::tessellate::{tessellate, TessellateError, TessellateOptions};
+use crate::trim::{TrimRegion, MAX_FLAT_POINTS};
 
 /// Triangle budget of a diagram's mesh; above it the tolerance is relaxed.
 const MAX_DIAGRAM_TRIANGLES: usize = 1_000_000;
@@ -38,6 +39,29 @@ pub(crate) fn auto_tolerance(patch: &Patch, vp: &Viewport) -> f64 {
     } else {
         1e-3
     }
+}
+
+/// Fewest polyline points the kept-region fill may use, however small the plot.
+const MIN_REGION_POINTS: usize = 4096;
+
+/// The kept region of the fill, flattened to `tolerance` with at most one polyline point per
+/// pixel of the plot (at least [`MIN_REGION_POINTS`]): more cannot show, and a tolerance far
+/// below a pixel, or one f64 cannot reach, no longer spends all of [`MAX_FLAT_POINTS`]. With a
+/// note when flattening stopped there, coarser than the tolerance.
+pub(crate) fn kept_region(
+    patch: &Patch,
+    tolerance: f64,
+    vp: &Viewport,
+) -> (TrimRegion, Option<String>) {
+    let [x0, y0, x1, y1] = vp.plot;
+    let pixels = (x1 - x0).max(1.0) * (y1 - y0).max(1.0);
+    let limit = (pixels as usize).clamp(MIN_REGION_POINTS, MAX_FLAT_POINTS);
+    let mut budget = limit;
+    let region = TrimRegion::with_budget(patch, tolerance, &mut budget);
+    let note = (budget == 0).then(|| {
+        format!("kept-region fill coarser than its tolerance: loops flattened to {limit} points (one per pixel of the plot)")
+    });
+    (region, note)
 }
 
 /// Tessellates `patch` and returns its uv triangles; `Err` carries a note for the caller.

@@ -140,14 +140,19 @@ impl TrimRegion {
     /// [`crate::surface::default_tolerance`].
     #[must_use]
     pub fn new(patch: &Patch, tolerance: f64) -> TrimRegion {
+        let mut budget = MAX_FLAT_POINTS;
+        Self::with_budget(patch, tolerance, &mut budget)
+    }
+
+    /// [`new`](Self::new) with a budget of polyline points (decremented; 0 when flattening
+    /// stopped refining before reaching the tolerance).
+    pub(crate) fn with_budget(patch: &Patch, tolerance: f64, budget: &mut usize) -> TrimRegion {
         let tol = if tolerance.is_finite() && tolerance > 0.0 {
             tolerance
         } else {
             crate::surface::default_tolerance(patch.surface())
         };
-        let c = criteria_for(patch.surface(), tol, None);
-        let mut budget = MAX_FLAT_POINTS;
-        Self::build(patch, &c, &mut budget)
+        Self::build(patch, &criteria_for(patch.surface(), tol, None), budget)
     }
 
     /// Flattens with explicit criteria and a point budget (decremented; flattening gets coarser

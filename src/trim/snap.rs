@@ -277,8 +277,11 @@ fn dedup(l: &mut RawLoop, lines: &SnapLines) {
 }
 
 /// Moves points within the merge distance of a point of an earlier loop onto that point (the
-/// nearest such; a point that is itself merged passes on its own target). A sweep over all
-/// points sorted by u.
+/// nearest such, the earliest on a tie; a point that is itself merged passes on its own target).
+/// The points are sorted into columns `eps` wide in u, by v within a column, so each point looks
+/// only at the run of v within `eps` in its column and the two beside it: `O(n log n)` even when
+/// many points share a u (a long constant-u edge flattened finely was `O(n²)`: fuzz find
+/// `diagram_constant_u_edges_fine_tolerance`).
 pub(crate) fn merge_across(loops: &mut [RawLoop], lines: &SnapLines) {
     if loops.len() < 2 {
         return;
@@ -289,31 +292,14 @@ pub(crate) fn merge_across(loops: &mut [RawLoop], lines: &SnapLines) {
         all.extend((0..l.points.len() as u32).map(|k| (i as u32, k)));
     }
     let at = |loops: &[RawLoop], (i, k): (u32, u32)| loops[i as usize].points[k as usize];
-    crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| at(loops, p).x);
+    // `+ 0.0`: u = -0 is column 0 too.
+    let col = |p: DVec2| (p.x / eps.x).floor() + 0.0;
+    crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| at(loops, p).y);
+    crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| col(at(loops, p)));
+    let cols: Vec<f64> = all.iter().map(|&p| col(at(loops, p))).collect();
     // For each point (by its position in `all`), the position of the point it merges onto.
-    let mut target: Vec<usize> = (0..all.len()).collect();
-    for s in 0..all.len() {
-        let (p, lp) = (at(loops, all[s]), all[s].0);
-        let mut best: Option<(f64, usize)> = None;
-        let mut look = |r: usize| {
-            let q = at(loops, all[r]);
-            if all[r].0 < lp && lines.close(p, q) {
-                let d = q.distance_squared(p);
-                if best.is_none_or(|b| d < b.0) {
-                    best = Some((d, r));
-                }
-            }
-        };
-        for r in (0..s).rev().take_while(|&r| p.x - at(loops, all[r]).x <= eps.x) {
-            look(r);
-        }
-        for r in (s + 1..all.len()).take_while(|&r| at(loops, all[r]).x - p.x <= eps.x) {
-            look(r);
-        }
-        if let Some((_, r)) = best {
-            target[s] = r;
-        }
-    }
+    let target: Vec<usize> =
+        (0..all.len()).map(|s| merge_target(loops, lines, &all, &cols, s).unwrap_or(s)).collect();
     // Targets lie in strictly earlier loops, so following them ends; values from the roots.
     let values: Vec<DVec2> = (0..all.len())
         .map(|s| {
@@ -331,6 +317,42 @@ pub(crate) fn merge_across(loops: &mut [RawLoop], lines: &SnapLines) {
             l.p3[k as usize] = DVec3::NAN;
         }
     }
+}
+
+/// The position in `all` (sorted by column, then v) of the nearest point of an earlier loop
+/// within the merge distance of point `s` (the earliest on a tie).
+fn merge_target(
+    loops: &[RawLoop],
+    lines: &SnapLines,
+    all: &[(u32, u32)],
+    cols: &[f64],
+    s: usize,
+) -> Option<usize> {
+    let at = |(i, k): (u32, u32)| loops[i as usize].points[k as usize];
+    let (p, lp, eps) = (at(all[s]), all[s].0, lines.eps);
+    let mut best: Option<(f64, (u32, u32), usize)> = None;
+    let mut last_col = f64::NAN;
+    for c in [cols[s] - 1.0, cols[s], cols[s] + 1.0] {
+        // Beyond 2^53 the neighbouring columns are the same one.
+        if lp == 0 || c == last_col {
+            continue;
+        }
+        last_col = c;
+        let end = cols.partition_point(|&k| k <= c);
+        let start = cols[..end].partition_point(|&k| k < c);
+        let from = start + all[start..end].partition_point(|&q| at(q).y < p.y - eps.y);
+        for r in from..end {
+            let q = at(all[r]);
+            if q.y > p.y + eps.y {
+                break;
+            }
+            let d = q.distance_squared(p);
+            if all[r].0 < lp && lines.close(p, q) && best.is_none_or(|b| (d, all[r]) < (b.0, b.1)) {
+                best = Some((d, all[r], r));
+            }
+        }
+    }
+    best.map(|b| b.2)
 }
 
 /// Drops exact consecutive repeats (and a last point equal to the first), keeping the start of

@@ -7,8 +7,12 @@
 //! polygon turns by less than π, so that no piece crosses itself; at least three per loop) go
 //! into a bounding-box hierarchy that is walked pairwise ([`Tree`]): `O(n log n + k)` for `n`
 //! pieces and `k` pairs of overlapping boxes (a loop of 10⁶ short segments has `k ≈ 2n`). Each
-//! candidate pair is decided by recursive halving: boxes apart, no crossing; both pieces flat to
-//! floating-point resolution, the exact segment test on their chords. Neighbouring pieces share a joint: a meeting within the loop-closure tolerance of D6
+//! candidate pair is decided by recursive halving: boxes apart, or one piece flat to
+//! floating-point resolution with the other's control points all on one side of its chord's line,
+//! no crossing; both pieces flat, the exact segment test on their chords. Halves are
+//! reparametrised to equal end weights ([`Piece::halves`]), so a weight of 10⁹ beside 1 does not
+//! make halving crawl. A loop's pairs may be halved at most [`PAIR_WORK`] times (plus
+//! [`PAIR_WORK_PER_PIECE`] per piece); pairs left then are decided on their chords. Neighbouring pieces share a joint: a meeting within the loop-closure tolerance of D6
 //! (10⁻⁶ of the range's diagonal) of the joint is the joint itself, but a neighbour that doubles
 //! back along the other crosses it.
 //!
@@ -16,7 +20,7 @@
 //! (box tests, halving where a box straddles the range's boundary) and the range's centre is not
 //! inside the loop (the parity of crossings of a ray, halving where a box straddles the ray).
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 
 use super::{Validator, LOOP_CLOSURE_TOLERANCE};
 use crate::attr::Part;
@@ -29,6 +33,13 @@ use crate::model::{Interval, Patch, TrimLoop};
 const MAX_DEPTH: u32 = 64;
 /// Deepest halving to make a piece's control polygon turn by less than π.
 const MAX_SIMPLE_DEPTH: u32 = 12;
+/// Pairs of pieces one loop's self-crossing test may halve: this many, plus
+/// [`PAIR_WORK_PER_PIECE`] per piece. Beyond it the pairs left are decided on their chords, as
+/// at [`MAX_DEPTH`] (two pieces running along each other at a tiny angle halve a pair per
+/// level for every pair of neighbouring boxes; 2.3 million for a RIB find before balancing).
+const PAIR_WORK: usize = 1 << 16;
+/// See [`PAIR_WORK`].
+const PAIR_WORK_PER_PIECE: usize = 64;
 
 /// What the tests of one loop need to know.
 struct Ctx {
@@ -36,6 +47,22 @@ struct Ctx {
     eps: f64,
     /// The D6 loop-closure tolerance: meetings this close to a joint are the joint.
     joint_tol: f64,
+    /// Pair halvings left ([`PAIR_WORK`]).
+    work: std::cell::Cell<usize>,
+}
+
+impl Ctx {
+    fn new(pieces: &[Piece], joint_tol: f64) -> Ctx {
+        let work = PAIR_WORK + PAIR_WORK_PER_PIECE * pieces.len();
+        Ctx { eps: resolution(pieces), joint_tol, work: std::cell::Cell::new(work) }
+    }
+
+    /// Takes one pair halving from the budget; `false` when it is spent.
+    fn take(&self) -> bool {
+        let w = self.work.get();
+        self.work.set(w.saturating_sub(1));
+        w > 0
+    }
 }
 
 impl Validator {
@@ -53,7 +80,7 @@ impl Validator {
             if degenerate[lp].is_some() {
                 continue;
             }
-            let ctx = Ctx { eps: resolution(ps), joint_tol };
+            let ctx = Ctx::new(ps, joint_tol);
             if let Some(at) = self_crossing(&at_least_three(ps.clone()), &ctx) {
                 let kind = K::SelfIntersection { lp, at: (at.x, at.y) };
                 errors.push(ValidationError::new(group, None, kind));
@@ -66,7 +93,7 @@ impl Validator {
         }
         let mut warnings = Vec::new();
         for (lp, (ps, l)) in pieces.iter().zip(patch.loops()).enumerate() {
-            let ctx = Ctx { eps: resolution(ps), joint_tol };
+            let ctx = Ctx::new(ps, joint_tol);
             let kind = if let Some(zero_length) = degenerate[lp] {
                 WarningKind::DegenerateLoop { lp, zero_length }
             } else if outside_range(ps, l, s.u_range(), s.v_range(), &ctx) {
@@ -136,7 +163,7 @@ fn resolution(pieces: &[Piece]) -> f64 {
 fn loop_pieces(l: &TrimLoop) -> Vec<Piece> {
     fn simple(p: Piece, depth: u32, out: &mut Vec<Piece>) {
         if depth < MAX_SIMPLE_DEPTH && p.polygon_turning() >= std::f64::consts::PI * 0.999 {
-            let (a, b) = p.split();
+            let (a, b) = p.halves();
             simple(a, depth + 1, out);
             simple(b, depth + 1, out);
         } else {
@@ -147,7 +174,7 @@ fn loop_pieces(l: &TrimLoop) -> Vec<Piece> {
     for c in l.curves() {
         for p in bezier::pieces(c) {
             if !p.is_point() {
-                simple(p, 0, &mut out);
+                simple(p.balanced(), 0, &mut out);
             }
         }
     }
@@ -163,7 +190,7 @@ fn at_least_three(mut pieces: Vec<Piece>) -> Vec<Piece> {
             .enumerate()
             .map(|(i, p)| (i, (p.hi - p.lo).length()))
             .fold((0, -1.0), |best, x| if x.1 > best.1 { x } else { best });
-        let (a, b) = pieces[i].split();
+        let (a, b) = pieces[i].halves();
         pieces.splice(i..=i, [a, b]);
     }
     pieces
@@ -330,14 +357,20 @@ fn crossing(a: &Piece, b: &Piece, joint: Option<DVec2>, ctx: &Ctx, depth: u32) -
     }
     // Segments (two control points) are their own chords.
     let (fa, fb) = (a.pts.len() == 2 || a.is_flat(ctx.eps), b.pts.len() == 2 || b.is_flat(ctx.eps));
-    if (fa && fb) || depth >= MAX_DEPTH {
+    // A flat piece is not halved, so its box stays as large as its chord's: test the other
+    // piece's hull against the chord's line, or every part of it inside that box would be
+    // halved to flatness (2^20 pairs for an arc beside a long diagonal line).
+    if (fa && beside(b, a, ctx.eps)) || (fb && beside(a, b, ctx.eps)) {
+        return None;
+    }
+    if (fa && fb) || depth >= MAX_DEPTH || !ctx.take() {
         return chord_crossing(a, b, joint, ctx);
     }
     let halves = |p: &Piece, flat: bool| -> Vec<Piece> {
         if flat {
             vec![p.clone()]
         } else {
-            let (l, r) = p.split();
+            let (l, r) = p.halves();
             vec![l, r]
         }
     };
@@ -352,6 +385,19 @@ fn crossing(a: &Piece, b: &Piece, joint: Option<DVec2>, ctx: &Ctx, depth: u32) -
         }
     }
     None
+}
+
+/// Whether every control point of `p` lies more than `eps` to one side of the line through the
+/// chord of the flat piece `flat` (so `p`, in their convex hull, cannot meet it).
+fn beside(p: &Piece, flat: &Piece, eps: f64) -> bool {
+    let (a, b) = (flat.first(), flat.last());
+    let d = b - a;
+    let len = d.length();
+    if !(len > 0.0) {
+        return false;
+    }
+    let side = |q: &DVec3| d.perp_dot(DVec2::new(q.x / q.z, q.y / q.z) - a) / len;
+    p.pts.iter().all(|q| side(q) > eps) || p.pts.iter().all(|q| side(q) < -eps)
 }
 
 /// Whether the piece's box lies within `tol` of `j`.
@@ -400,7 +446,7 @@ fn meets_range(p: &Piece, lo: DVec2, hi: DVec2, ctx: &Ctx, depth: u32) -> bool {
         let c = [lo, DVec2::new(hi.x, lo.y), hi, DVec2::new(lo.x, hi.y)];
         return (0..4).any(|k| segments_meet(a, b, c[k], c[(k + 1) % 4]).is_some());
     }
-    let (l, r) = p.split();
+    let (l, r) = p.halves();
     meets_range(&l, lo, hi, ctx, depth + 1) || meets_range(&r, lo, hi, ctx, depth + 1)
 }
 
@@ -423,6 +469,6 @@ fn ray_parity(p: &Piece, c: DVec2, ctx: &Ctx, depth: u32) -> bool {
         let x = a.x + (b.x - a.x) * (c.y - a.y) / (b.y - a.y);
         return x > c.x;
     }
-    let (l, r) = p.split();
+    let (l, r) = p.halves();
     ray_parity(&l, c, ctx, depth + 1) ^ ray_parity(&r, c, ctx, depth + 1)
 }
