@@ -328,7 +328,7 @@ fn assert_self_crossing_loops(name: &str, loops: &[usize]) {
 /// patch spent its time in the self-crossing test, halving curved pieces beside a flat piece
 /// (a segment, or a piece flat to floating-point resolution), whose box they all overlapped,
 /// to flatness. A flat piece is now compared by the line of its chord (`validate::loops`). The
-/// eight other `eval_grid` finds of the campaign were the same.
+/// campaign's other `eval_grid` finds (below) were the same.
 #[test]
 fn validate_arc_beside_flat_piece_3f2a1f() {
     assert_self_crossing_loops("validate-arc-beside-flat-piece-3f2a1f", &[6, 21, 28]);
@@ -388,4 +388,60 @@ fn validate_arc_beside_flat_piece_cf7168() {
 #[test]
 fn validate_arc_beside_flat_piece_d9209b() {
     assert_self_crossing_loops("validate-arc-beside-flat-piece-d9209b", &[]);
+}
+
+/// `eval_grid` slow-unit 35207c (3.33 s CPU in the fuzz build; 27 loops, loop 0 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_35207c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-35207c", &[0]);
+}
+
+/// `eval_grid` slow-unit 49eb7d (2.11 s CPU in the fuzz build; 20 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_49eb7d() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-49eb7d", &[]);
+}
+
+/// `eval_grid` slow-unit and timeout 9af677 (0.85 s CPU in the fuzz build; 37 loops, loops 10, 22, 23 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_9af677() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-9af677", &[10, 22, 23]);
+}
+
+/// `eval_grid` slow-unit c15990 (2.21 s CPU in the fuzz build; 4 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c15990() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c15990", &[]);
+}
+
+/// `eval_grid` slow-unit c1c045 (1.37 s CPU in the fuzz build; 3 loops, loop 0 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c1c045() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c1c045", &[0]);
+}
+
+/// `eval_grid` timeout 6e3ea5 (2.17 s CPU in the fuzz build; 25 loops, loop 8 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_6e3ea5() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-6e3ea5", &[8]);
+}
+
+/// `eval_grid` timeout bf874d (1.49 s CPU in the fuzz build; 20 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_bf874d() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-bf874d", &[]);
+}
+
+/// `eval_grid` timeout c0928c (0.51 s CPU in the fuzz build; 14 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c0928c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c0928c", &[]);
 }
