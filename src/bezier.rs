@@ -87,15 +87,19 @@ impl Piece {
         let (l, r) = self.split();
         (l.balanced(), r.balanced())
     }
-    /// The same curve reparametrised so its end weights are equal (homogeneous point `i` scaled
-    /// by `c^i`, `c = (w_0 / w_n)^(1/n)`; the Euclidean control points do not change). Halving
-    /// then halves the curve's geometry too: with a middle weight of 10⁹ beside end weights of 1,
-    /// halving at 1/2 without it took ~30 halvings to resolve the curve near its ends.
+    /// The same curve reparametrised so its end weights are about equal: homogeneous point `i`
+    /// scaled by `c^i`, `c` the power of two nearest below `(w_0 / w_n)^(1/n)` (exact; the
+    /// Euclidean control points do not change). Halving then halves the curve's geometry too:
+    /// with a middle weight of 10⁹ beside end weights of 1, halving at 1/2 without it took ~30
+    /// halvings to resolve the curve near its ends.
     pub fn balanced(mut self) -> Piece {
-        let n = self.pts.len() - 1;
-        let (w0, wn) = (self.pts[0].z, self.pts[n].z);
-        if n > 0 && w0 != wn {
-            let c = (w0 / wn).powf(1.0 / n as f64);
+        let n = self.pts.len() as i64 - 1;
+        let r = self.pts[0].z / self.pts[self.pts.len() - 1].z;
+        // floor(log2 r) from the exponent bits of a normal r.
+        let e = ((r.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        let k = if n > 0 && r.is_normal() { e.div_euclid(n) } else { 0 };
+        if k != 0 {
+            let c = f64::from_bits(((k + 1023) as u64) << 52);
             let mut f = 1.0;
             for p in &mut self.pts {
                 *p *= f;
@@ -235,7 +239,8 @@ mod tests {
             DVec3::new(12.0, 0.0, 16.0),
         ]);
         let b = p.clone().balanced();
-        assert!((b.pts[0].z - b.pts[3].z).abs() < 1e-12 * b.pts[0].z);
+        // End weights 1 and 16: scaled by 2^-(4/3 rounded down) = 1/4 per point.
+        assert_eq!((b.pts[0].z, b.pts[3].z), (1.0, 16.0 / 64.0));
         assert_eq!((b.lo, b.hi), (p.lo, p.hi));
         // The same point set: each balanced point lies on the original curve.
         for s in [0.1, 0.5, 0.9] {

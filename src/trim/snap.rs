@@ -294,8 +294,12 @@ pub(crate) fn merge_across(loops: &mut [RawLoop], lines: &SnapLines) {
     let at = |loops: &[RawLoop], (i, k): (u32, u32)| loops[i as usize].points[k as usize];
     // `+ 0.0`: u = -0 is column 0 too.
     let col = |p: DVec2| (p.x / eps.x).floor() + 0.0;
-    crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| at(loops, p).y);
-    crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| col(at(loops, p)));
+    // One sort instance for both keys (each closure type is its own copy in WebAssembly).
+    let mut sort = |key: &dyn Fn(DVec2) -> f64| {
+        crate::sort::by_key(&mut all, crate::sort::Dir::Ascending, |&p| key(at(loops, p)));
+    };
+    sort(&|p| p.y);
+    sort(&col);
     let cols: Vec<f64> = all.iter().map(|&p| col(at(loops, p))).collect();
     // For each point (by its position in `all`), the position of the point it merges onto.
     let target: Vec<usize> =
