@@ -445,3 +445,10 @@ fn validate_arc_beside_flat_piece_bf874d() {
 fn validate_arc_beside_flat_piece_c0928c() {
     assert_self_crossing_loops("validate-arc-beside-flat-piece-c0928c", &[]);
 }
+
+/// `eval_grid` slow-unit 3956ad (2.50 s CPU in the fuzz build; 31 loops, loops 11, 22 cross
+/// themselves): as `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_3956ad() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-3956ad", &[11, 22]);
+}
