@@ -280,3 +280,16 @@ fn loops_of_many_segments_are_checked_quickly() {
     // 9.8 s for 10^6 points in release.
     assert!(t.elapsed().as_secs_f64() < 30.0, "{:?}", t.elapsed());
 }
+
+/// Six segments running back and forth along one line: every piece's box has the same centre,
+/// so the bounding-box hierarchy's split put all six on one side and recursed on the same six
+/// without end, a stack overflow (the campaign of 2026-12-22: eval_grid's log counts 37 job
+/// crashes, SIGSEGV, exit 139, with no artifact written, as a stack overflow does under
+/// libFuzzer; this loop reproduces one). A split now leaves at least one piece on each side.
+#[test]
+fn a_loop_back_and_forth_along_a_line_crosses_itself() {
+    let (a, b) = ((0.2, 0.5), (0.8, 0.5));
+    let r = check(&trimmed(&[(vec![polyline(&[a, b, a, b, a, b, a])], 0)]));
+    let (lp, _) = crossing(&r).expect("a crossing");
+    assert_eq!(lp, 0, "{r}");
+}

@@ -275,7 +275,9 @@ impl<'a> Tree<'a> {
                     mid += 1;
                 }
             }
-            if (mid - start).min(end - mid) < (end - start) / 8 {
+            // (At least one each side: 5 to 7 pieces with one box centre, a loop running back
+            // and forth along a line, recursed without end, a stack overflow.)
+            if (mid - start).min(end - mid) < ((end - start) / 8).max(1) {
                 mid = start + (end - start) / 2;
             }
             (self.build(start, mid), self.build(mid, end))
