@@ -136,6 +136,17 @@ fn validate_collapsed_cubic_spans_slow() {
     assert!(t0.elapsed().as_secs_f64() < 1.0, "{:?}", t0.elapsed());
 }
 
+/// The campaign's last diagram find (timeout-cdc59af6, over 40 s alone in release): fill
+/// tolerance 7.2e-8 with the mesh layer. The region fill is bounded by the pixel limit, but the
+/// mesh layer's tessellation flattens the loops finely and `TrimRegion::build_with` spends the
+/// time, most likely in the crossing sweep of `trim::intersect` (`O(n²)` when many segments share
+/// a u, as in `diagram_constant_u_edges_fine_tolerance`). Must draw (a mesh or its note).
+#[test]
+#[ignore = "open find, O(n^2) crossing sweep in trim::intersect under the mesh layer: run with --ignored"]
+fn diagram_mesh_tolerance_7e_8_crossing_sweep() {
+    assert_replays("diagram-mesh-tolerance-7e-8-crossing-sweep");
+}
+
 /// A u range two ulps wide (order reduced by D5) with six loops: validation flattened the loops
 /// and ran over 120 s / 3 GB; since validation tests the exact curves (5065781) it names the
 /// loops that cross themselves at once. Bounded generously for a debug build.
@@ -227,10 +238,11 @@ fn tess_thin_loop_across_hole() {
 // Finds of the nine-target campaign (2026-12-22, 30 minutes per target, main at ffc671a).
 
 /// Fill tolerance 4.4e-8 (1.6e-12 of the patch's size) with two loops of long constant-u
-/// edges: over 120 s alone. The region fill flattened to its 2^20-point budget, then merging
-/// points across loops scanned every point within the merge distance in u, O(n²) on a
-/// constant-u edge. The merge now looks only at a run of v in its u column, and the fill
-/// flattens to at most one point per plot pixel, with a note.
+/// edges: over 120 s alone. The region fill flattened to its 2^20-point budget, and two sweeps
+/// over the points are O(n²) when many share a u: merging points across loops (now columns by
+/// u, runs by v) and the crossing sweep of `trim::intersect` (still O(n²): 78 s in release for
+/// `TrimRegion::new` of this patch at this tolerance, open). The fill now flattens to at most one
+/// point per plot pixel (20,330 here), with a note.
 #[test]
 fn diagram_constant_u_edges_fine_tolerance() {
     let notes = diagram_notes("diagram-constant-u-edges-fine-tolerance");
