@@ -1,7 +1,9 @@
-//! Scenes in the editor (#19 item 1, first part): a scene file (a JSON scene, the ɴsɪ stream;
-//! RIB, OBJ and USD when the core is built with them) read by the core's
+//! Scenes in the editor (#16 item 6, #19 item 1): a scene file (a JSON scene, the ɴsɪ stream,
+//! RIB, OBJ free-form, USD `.usda`; by its extension) read by the core's
 //! [`nurbs_patch::formats::read_scene`], its patches listed with name, validity and triangle
-//! count, one of them edited at a time, and the scene written back in its own format.
+//! count, one of them edited at a time, and the scene written by the core's
+//! [`nurbs_patch::formats::write_scene`] in its own format or any other, with the writer's
+//! warnings (where a format cannot say what the patch says).
 
 use nurbs_patch::formats::{self, Format};
 use nurbs_patch::scene::{Scene, ScenePatch};
@@ -29,6 +31,9 @@ pub struct Row {
     pub triangles: usize,
     /// The first error (validation or tessellation), if any.
     pub error: Option<String>,
+    /// The core's warnings: how the reader mapped the file's data (a skipped RIB parameter, a
+    /// derived trim sense), then validation's.
+    pub warnings: Vec<String>,
 }
 
 /// An open scene: its file, format, patches and which one the editor holds.
@@ -102,9 +107,27 @@ impl SceneDoc {
     /// # Errors
     /// The writer's message (a value with no text form, a format not built in).
     pub fn write(&self) -> Result<String, String> {
-        formats::write_scene(&self.scene, self.format, &formats::WriteOptions::DEFAULT)
-            .map(|w| w.text)
+        self.write_as(self.format).map(|w| w.text)
+    }
+
+    /// The scene written in `format` by the core's writer: the text and its warnings (each
+    /// starting with the patch's name).
+    ///
+    /// # Errors
+    /// The writer's message (a value with no text form, a format not built in).
+    pub fn write_as(&self, format: Format) -> Result<formats::Written, String> {
+        formats::write_scene(&self.scene, format, &formats::WriteOptions::DEFAULT)
             .map_err(|e| e.to_string())
+    }
+
+    /// The file name the scene is saved as in `format`: its own name with that extension.
+    #[must_use]
+    pub fn file_name_as(&self, format: Format) -> String {
+        if format == self.format {
+            return self.file_name.clone();
+        }
+        let stem = self.file_name.rsplit_once('.').map_or(self.file_name.as_str(), |(s, _)| s);
+        format!("{stem}.{}", format.extension())
     }
 }
 
@@ -120,20 +143,24 @@ fn put(p: &mut ScenePatch, raw: &RawPatch) -> bool {
 
 fn row(p: &ScenePatch, mesh: MeshSettings) -> Row {
     let name = if p.name.is_empty() { "(unnamed)".to_owned() } else { p.name.clone() };
+    let strings = |ws: &[nurbs_patch::Warning]| ws.iter().map(ToString::to_string).collect();
     if let Some(e) = p.read_errors.first() {
-        return Row { name, valid: false, triangles: 0, error: Some(e.to_string()) };
+        let warnings = strings(&p.read_warnings);
+        return Row { name, valid: false, triangles: 0, error: Some(e.to_string()), warnings };
     }
     match p.validate() {
         Ok(patch) => {
             let tol = mesh.tolerance_rel * preview::model_size(&patch);
             let m = preview::mesh(&patch, tol, mesh.min_angle);
-            Row { name, valid: true, triangles: m.triangle_count(), error: m.error }
+            let warnings = strings(patch.warnings());
+            Row { name, valid: true, triangles: m.triangle_count(), error: m.error, warnings }
         }
         Err(report) => Row {
             name,
             valid: false,
             triangles: 0,
             error: report.errors.first().map(ToString::to_string),
+            warnings: strings(&report.warnings),
         },
     }
 }
