@@ -126,15 +126,14 @@ fn diagram_fill_tolerance_2e_14_of_size() {
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
 /// point, 31 trim control points in all): the exact self-crossing test (`validate::loops`)
-/// kept a flat piece whole while halving its neighbour, so the flat piece's box held every half
-/// down to floating-point flatness: 0.78 s CPU in a release build, 180 s in this debug test
-/// (load 20). Flat pieces are halved too, and a flat piece is compared by its chord's line (the
-/// RIB finds of `tests/regressions_scene.rs`): milliseconds.
+/// halved the pieces beside a flat one to floating-point flatness, 0.78 s CPU in a release
+/// build, 180 s in this debug test (load 20). Since a flat piece is compared by its chord's
+/// line (the RIB finds of `tests/regressions_scene.rs`) it takes milliseconds.
 #[test]
 fn validate_collapsed_cubic_spans_slow() {
     let t0 = std::time::Instant::now();
     assert_replays("validate-collapsed-cubic-spans-slow");
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "{:?}", t0.elapsed());
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "{:?}", t0.elapsed());
 }
 
 /// The campaign's last diagram find (timeout-cdc59af6, over 40 s alone in release): fill
@@ -464,9 +463,8 @@ fn validate_arc_beside_flat_piece_c0928c() {
 #[test]
 fn validate_arc_beside_flat_piece_3956ad() {
     assert_self_crossing_loops("validate-arc-beside-flat-piece-3956ad", &[11, 22]);
+}
 
-/// One test per find, each replaying its fixture (the test's name with dashes) through
-/// `check::tessellation`.
 macro_rules! replays {
     ($($(#[$doc:meta])* $name:ident,)*) => {
         $(
