@@ -136,15 +136,19 @@ fn validate_collapsed_cubic_spans_slow() {
     assert!(t0.elapsed().as_secs_f64() < 1.0, "{:?}", t0.elapsed());
 }
 
-/// The campaign's last diagram find (timeout-cdc59af6, over 40 s alone in release): fill
-/// tolerance 7.2e-8 with the mesh layer. The region fill is bounded by the pixel limit, but the
-/// mesh layer's tessellation flattens the loops finely and `TrimRegion::build_with` spends the
-/// time, most likely in the crossing sweep of `trim::intersect` (`O(n²)` when many segments share
-/// a u, as in `diagram_constant_u_edges_fine_tolerance`). Must draw (a mesh or its note).
+/// The campaign's last diagram find (timeout-cdc59af6, over 300 s in release): fill tolerance
+/// 7.2e-8 with the mesh layer, three coincident rectangles whose sides lie on the range's edges.
+/// The mesh layer's tessellations (the tolerance, then 4x coarser three times) flatten the loops
+/// to up to 10^6 points; the crossing sweep of `trim::intersect` was `O(n²)` on the many
+/// segments sharing a u (now a box tree), each point test on a horizontal side scanned all its
+/// segments (now listed apart, by binary search), and a spent budget was refused only after
+/// nesting the loops (now before). Release: 10 s CPU for the check's two builds (22 s at load 8).
 #[test]
-#[ignore = "open find, O(n^2) crossing sweep in trim::intersect under the mesh layer: run with --ignored"]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build: cargo test --release")]
 fn diagram_mesh_tolerance_7e_8_crossing_sweep() {
+    let t0 = std::time::Instant::now();
     assert_replays("diagram-mesh-tolerance-7e-8-crossing-sweep");
+    assert!(t0.elapsed().as_secs_f64() < 60.0, "{:?}", t0.elapsed());
 }
 
 /// A u range two ulps wide (order reduced by D5) with six loops: validation flattened the loops

@@ -161,10 +161,11 @@ pub(crate) fn run_prescribed(
     if let Some((parameter, resolution)) = bounds.too_coarse(surface, tol) {
         return Err(TessellateError::ParameterResolution { tolerance: tol, parameter, resolution });
     }
-    let region = TrimRegion::build_with(patch, &sampler, &crit, &mut budget, prescribed);
+    let raws = TrimRegion::flatten_loops(patch, &sampler, &crit, &mut budget, prescribed);
     if budget == 0 {
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
+    let region = TrimRegion::from_flat(patch, &sampler, &crit, raws);
     let (ur, vr) = (surface.u_range(), surface.v_range());
     let (lo, hi) = (DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
     let mut input = CdtInput::new(lo, hi);

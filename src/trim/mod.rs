@@ -170,10 +170,21 @@ impl TrimRegion {
         budget: &mut usize,
         prescribed: Option<&Prescribed>,
     ) -> TrimRegion {
-        let surface = patch.surface();
-        let lines = snap::SnapLines::new(surface);
+        let raws = Self::flatten_loops(patch, sampler, c, budget, prescribed);
+        Self::from_flat(patch, sampler, c, raws)
+    }
+
+    /// The first half of [`build_with`](Self::build_with): each loop flattened and snapped, so a
+    /// caller that refuses a spent budget stops before the rest of the work.
+    pub(crate) fn flatten_loops(
+        patch: &Patch,
+        sampler: &Sampler<'_>,
+        c: &FlattenCriteria,
+        budget: &mut usize,
+        prescribed: Option<&Prescribed>,
+    ) -> Vec<snap::RawLoop> {
+        let lines = snap::SnapLines::new(patch.surface());
         let mut raws = Vec::with_capacity(patch.loops().len());
-        let mut loops = Vec::with_capacity(patch.loops().len());
         let mut flat_index = 0;
         for lp in patch.loops() {
             let mut pts: Vec<FlatPoint> = Vec::new();
@@ -213,6 +224,20 @@ impl TrimRegion {
             snap::snap_loop(&mut raw, &lines, &ranges);
             raws.push(raw);
         }
+        raws
+    }
+
+    /// The second half of [`build_with`](Self::build_with): the loops of
+    /// [`flatten_loops`](Self::flatten_loops) merged, indexed and nested.
+    pub(crate) fn from_flat(
+        patch: &Patch,
+        sampler: &Sampler<'_>,
+        c: &FlattenCriteria,
+        mut raws: Vec<snap::RawLoop>,
+    ) -> TrimRegion {
+        let surface = patch.surface();
+        let lines = snap::SnapLines::new(surface);
+        let mut loops = Vec::with_capacity(raws.len());
         snap::merge_across(&mut raws, &lines);
         for (index, (lp, mut raw)) in patch.loops().iter().zip(raws).enumerate() {
             snap::drop_repeats(&mut raw);
@@ -240,16 +265,16 @@ impl TrimRegion {
             });
         }
         let polys: Vec<&[DVec2]> = loops.iter().map(|l| l.points.as_slice()).collect();
-        let crossings = intersect::find_crossings(&polys);
+        let meets = intersect::meeting_pairs(&polys);
         let index = index::LoopIndex::new(&loops);
-        region::compute_depths(&mut loops, &crossings.pairs, &index);
+        region::compute_depths(&mut loops, &meets, &index);
         let outer_keep_inside = loops.iter().any(|l| l.depth == 0 && l.sense == Sense::KeepInside);
         TrimRegion {
             loops,
             urange: surface.u_range(),
             vrange: surface.v_range(),
             outer_keep_inside,
-            meets: crossings.pairs,
+            meets,
             tolerance: c.tol3d,
             index,
             empty: OnceLock::new(),

@@ -56,6 +56,11 @@ fn side_of_segments(points: &[DVec2], segments: impl Iterator<Item = usize>, p: 
 
 /// Horizontal bands over a loop's bounding box, each listing the segments whose y-range meets
 /// it, so a point test looks at the few segments of its band instead of all of them.
+///
+/// Horizontal segments (`a.y == b.y`) never change the even-odd count, and many of them can share
+/// one band (a side along a range edge or knot line flattened to 10^5 points: each test of a point
+/// on it scanned them all, fuzz find diagram/timeout-cdc59af6). They are listed apart, in
+/// `(y, smallest x)` order, only to find a point on one by binary search.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Bands {
     y0: f64,
@@ -64,6 +69,21 @@ pub(crate) struct Bands {
     /// `start[k]..start[k + 1]` indexes `segments` for band `k`.
     start: Vec<u32>,
     segments: Vec<u32>,
+    /// The horizontal segments, in `(y, smallest x)` order.
+    flat: Vec<u32>,
+    /// For each entry of `flat`, the largest x of the entries up to it at the same y.
+    reach: Vec<f64>,
+}
+
+/// The ends of segment `i` of a closed polyline.
+fn ends(points: &[DVec2], i: usize) -> (DVec2, DVec2) {
+    (points[i], points[if i + 1 == points.len() { 0 } else { i + 1 }])
+}
+
+/// Whether segment `i` of a closed polyline is horizontal.
+fn is_flat(points: &[DVec2], i: usize) -> bool {
+    let (a, b) = ends(points, i);
+    a.y == b.y
 }
 
 impl Bands {
@@ -80,11 +100,12 @@ impl Bands {
         let scale = count as f64 / h;
         let band = |y: f64| (((y - min.y) * scale) as usize).min(count - 1);
         let span = |i: usize| {
-            let (a, b) = (points[i], points[(i + 1) % n]);
+            let (a, b) = ends(points, i);
             (band(a.y.min(b.y)), band(a.y.max(b.y)))
         };
+        let sloped: Vec<usize> = (0..n).filter(|&i| !is_flat(points, i)).collect();
         let mut start = vec![0u32; count + 1];
-        for i in 0..n {
+        for &i in &sloped {
             let (lo, hi) = span(i);
             for k in lo..=hi {
                 start[k + 1] += 1;
@@ -95,14 +116,54 @@ impl Bands {
         }
         let mut fill = start.clone();
         let mut segments = vec![0u32; start[count] as usize];
-        for i in 0..n {
+        for &i in &sloped {
             let (lo, hi) = span(i);
             for k in lo..=hi {
                 segments[fill[k] as usize] = i as u32;
                 fill[k] += 1;
             }
         }
-        Bands { y0: min.y, scale, start, segments }
+        let mut bands = Bands { y0: min.y, scale, start, segments, ..Bands::default() };
+        bands.index_flat(points);
+        bands
+    }
+
+    /// Lists the horizontal segments of `points` in `flat` and `reach`.
+    fn index_flat(&mut self, points: &[DVec2]) {
+        use crate::sort::{by_key, Dir};
+        let mut flat: Vec<u32> =
+            (0..points.len() as u32).filter(|&i| is_flat(points, i as usize)).collect();
+        let key = |i: &u32| ends(points, *i as usize);
+        // Stable sorts: by smallest x, then by y.
+        by_key(&mut flat, Dir::Ascending, |i| fmath::min(key(i).0.x, key(i).1.x));
+        by_key(&mut flat, Dir::Ascending, |i| key(i).0.y);
+        let mut reach: Vec<f64> = Vec::with_capacity(flat.len());
+        for (j, i) in flat.iter().enumerate() {
+            let (a, b) = key(i);
+            let x = fmath::max(a.x, b.x);
+            let same = j > 0 && key(&flat[j - 1]).0.y == a.y;
+            reach.push(if same { fmath::max(reach[j - 1], x) } else { x });
+        }
+        (self.flat, self.reach) = (flat, reach);
+    }
+
+    /// Whether `p` lies on a horizontal segment of `points` (exactly).
+    fn on_flat(&self, points: &[DVec2], p: DVec2) -> bool {
+        let key = |j: usize| {
+            let (a, b) = ends(points, self.flat[j] as usize);
+            (a.y, fmath::min(a.x, b.x), fmath::max(a.x, b.x))
+        };
+        let mut j = self.flat.partition_point(|&i| {
+            let (a, b) = ends(points, i as usize);
+            a.y < p.y || (a.y == p.y && fmath::min(a.x, b.x) <= p.x)
+        });
+        while j > 0 && key(j - 1).0 == p.y && self.reach[j - 1] >= p.x {
+            j -= 1;
+            if key(j).2 >= p.x {
+                return true;
+            }
+        }
+        false
     }
 
     /// Updates the bands after point `k + 1` of `points` was inserted (segment `k` split in two),
@@ -124,6 +185,14 @@ impl Bands {
         if !(m.y >= self.y0 && m.y <= top) {
             *self = Bands::new(points, min, max);
             return;
+        }
+        if a.y == b.y || m.y == a.y || m.y == b.y {
+            // A horizontal segment before or after: its list is rebuilt (in order).
+            *self = Bands::new(points, min, max);
+            return;
+        }
+        for e in &mut self.flat {
+            *e += u32::from(*e > k as u32);
         }
         let span = |p: DVec2, q: DVec2| (band(fmath::min(p.y, q.y)), band(fmath::max(p.y, q.y)));
         let (old, first, second) = (span(a, b), span(a, m), span(m, b));
@@ -167,10 +236,15 @@ impl Bands {
             for i in 0..n {
                 let (a, b) = (points[i], points[(i + 1) % n]);
                 let (lo, hi) = (band(a.y.min(b.y)), band(a.y.max(b.y)));
-                if lo <= j && j <= hi && !seen.contains(&(i as u32)) {
+                if lo <= j && j <= hi && !is_flat(points, i) && !seen.contains(&(i as u32)) {
                     return Err(format!("band {j} misses segment {i}"));
                 }
             }
+        }
+        let mut want = self.clone();
+        want.index_flat(points);
+        if (&want.flat, &want.reach) != (&self.flat, &self.reach) {
+            return Err("the horizontal segments' list is not that of the points".into());
         }
         Ok(())
     }
@@ -203,6 +277,7 @@ impl FlatLoop {
             return Side::Outside;
         }
         match self.bands.at(p.y) {
+            Some(_) if self.bands.on_flat(&self.points, p) => Side::On,
             Some(segs) => side_of_segments(&self.points, segs.iter().map(|&i| i as usize), p),
             None => side_of(&self.points, p),
         }

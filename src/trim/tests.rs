@@ -172,25 +172,42 @@ fn self_crossing_loop_is_a_validation_error() {
 
 #[test]
 fn banded_point_test_matches_the_plain_one() {
-    // A star polygon with many points (so it gets bands), probed at random points, at its
-    // vertices, on its edges and on band borders: the banded test must agree exactly.
+    // A star polygon with many points (so it gets bands).
     let n = 97;
-    let pts: Vec<DVec2> = (0..n)
+    let star: Vec<DVec2> = (0..n)
         .map(|k| {
             let a = k as f64 / n as f64 * std::f64::consts::TAU;
             let r = if k % 2 == 0 { 0.4 } else { 0.15 };
             DVec2::new(0.5 + r * a.cos(), 0.5 + r * a.sin())
         })
         .collect();
+    assert_banded_test_matches(&star);
+    // A comb whose horizontal teeth and sides have many points (listed apart from the bands).
+    let mut comb = Vec::new();
+    for t in 0..6 {
+        let (y0, y1) = (0.1 + 0.13 * t as f64, 0.15 + 0.13 * t as f64);
+        comb.extend((0..=20).map(|k| DVec2::new(0.2 + 0.03 * k as f64, y0)));
+        comb.extend((0..=20).rev().map(|k| DVec2::new(0.2 + 0.03 * k as f64, y1)));
+    }
+    comb.extend((0..=40).map(|k| DVec2::new(0.2 - 0.1 * k as f64 / 40.0, 0.9)));
+    comb.push(DVec2::new(0.1, 0.1));
+    assert_banded_test_matches(&comb);
+}
+
+/// Probes the banded point test of a loop through `pts` at random points, at its vertices, on
+/// its edges and on band borders: it must agree exactly with the plain one.
+fn assert_banded_test_matches(pts: &[DVec2]) {
+    let n = pts.len();
     let (mut min, mut max) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-    for &p in &pts {
+    for &p in pts {
         min = min.min(p);
         max = max.max(p);
     }
-    let bands = region::Bands::new(&pts, min, max);
+    let bands = region::Bands::new(pts, min, max);
     assert_ne!(bands, region::Bands::default());
+    bands.check(pts).unwrap();
     let lp = FlatLoop {
-        points: pts.clone(),
+        points: pts.to_vec(),
         params: Vec::new(),
         positions: Vec::new(),
         sense: Sense::KeepOutside,
@@ -201,8 +218,9 @@ fn banded_point_test_matches_the_plain_one() {
         thin: false,
         bands,
     };
-    let mut probes: Vec<DVec2> = pts.clone();
+    let mut probes: Vec<DVec2> = pts.to_vec();
     probes.extend(pts.windows(2).map(|w| w[0].lerp(w[1], 0.5)));
+    probes.extend(pts.iter().map(|p| DVec2::new(p.x + 1e-3, p.y)));
     let mut state = 0x2545_f491_4f6c_dd1du64;
     let mut rnd = || {
         state ^= state << 13;
@@ -220,12 +238,9 @@ fn banded_point_test_matches_the_plain_one() {
         probes.push(DVec2::new(rnd(), y));
     }
     for p in probes {
-        let plain = p.x >= min.x
-            && p.x <= max.x
-            && p.y >= min.y
-            && p.y <= max.y
-            && region::side_of(&pts, p) != region::Side::Outside;
-        assert_eq!(lp.contains(p), plain, "at {p:?}");
+        let inside = p.cmpge(min).all() && p.cmple(max).all();
+        let plain = if inside { region::side_of(pts, p) } else { region::Side::Outside };
+        assert_eq!(lp.side(p), plain, "at {p:?}");
     }
 }
 
