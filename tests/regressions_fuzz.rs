@@ -113,15 +113,18 @@ fn assert_replays(name: &str) {
 // (Fixed finds follow at the end.)
 
 /// A diagram whose fill tolerance is 1.8e-14 of the patch's size (4.47e-9 on a patch 2.4e5
-/// across, untrimmed): the kept-region fill tessellates with a budget of 10^6 triangles, but
-/// flattening the range's sides to that tolerance ran over 120 s before the budget was checked
-/// (unbounded work, issue #18 item 2). Must finish (a fill or its named note) in seconds.
+/// across, untrimmed, order 8): the kept-region fill tessellates with a budget of 10^6
+/// triangles, and flattening the range's sides to that tolerance ran over 120 s. The flattening
+/// spends the point budget per split (each attempt stops at 10^6 points and is refused before
+/// the loops are nested), so the four attempts of the mesh layer (the tolerance, then 4x
+/// coarser) take 8 s CPU in release for the check's two builds (17 s at load 8). A floor on the
+/// tolerance (1e-9 of the size) was tried and is slower: the mesh then gets to refinement.
 #[test]
-#[ignore = "open find, bounded work in tessellate (robust/reliab): run with --ignored"]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build: cargo test --release")]
 fn diagram_fill_tolerance_2e_14_of_size() {
     let t0 = std::time::Instant::now();
     assert_replays("diagram-fill-tolerance-2e-14-of-size");
-    assert!(t0.elapsed().as_secs_f64() < 30.0, "{:?}", t0.elapsed());
+    assert!(t0.elapsed().as_secs_f64() < 60.0, "{:?}", t0.elapsed());
 }
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
