@@ -271,12 +271,21 @@ impl Mesh {
     }
 
     /// Vertex pairs of [`Mesh::check`] closer in (u, v) than the merge distance of both
-    /// directions (a sweep over the vertices sorted by u).
+    /// directions.
     fn check_close_vertices(&self, out: &mut Vec<MeshDefect>) {
+        let pairs = self.close_vertex_pairs();
+        out.extend(pairs.into_iter().map(|(a, b)| MeshDefect::CloseVertices { a, b }));
+    }
+
+    /// The vertex pairs `(a, b)`, `a < b`, closer in (u, v) than the merge distance of both
+    /// directions (a sweep over the vertices sorted by u).
+    pub(crate) fn close_vertex_pairs(&self) -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
         let (ur, vr) = self.check_range();
         let (eu, ev) = (merge_epsilon(ur), merge_epsilon(vr));
         let mut order: Vec<u32> = (0..self.uvs.len() as u32).collect();
-        order.sort_by(|&i, &j| self.uvs[i as usize][0].total_cmp(&self.uvs[j as usize][0]));
+        // The crate's shared sort: the tessellator runs this check too (the .wasm budget).
+        crate::sort::indices_by(&mut order, &|i| self.uvs[i as usize][0]);
         for (k, &i) in order.iter().enumerate() {
             let a = self.uvs[i as usize];
             for &j in &order[k + 1..] {
@@ -285,10 +294,11 @@ impl Mesh {
                     break;
                 }
                 if (b[1] - a[1]).abs() <= ev {
-                    out.push(MeshDefect::CloseVertices { a: i.min(j), b: i.max(j) });
+                    out.push((i.min(j), i.max(j)));
                 }
             }
         }
+        out
     }
 }
 

@@ -24,6 +24,12 @@ pub(crate) fn by_key<T>(v: &mut Vec<T>, dir: Dir, key: impl Fn(&T) -> f64) {
     }
 }
 
+/// [`by_key`] ascending for index lists, through one instantiation for all callers (the .wasm
+/// budget).
+pub(crate) fn indices_by(v: &mut Vec<u32>, key: &dyn Fn(u32) -> f64) {
+    by_key(v, Dir::Ascending, |&i| key(i));
+}
+
 /// [`by_key`] through the one shared sort.
 fn shared<T>(v: &mut Vec<T>, dir: Dir, key: impl Fn(&T) -> f64) {
     if v.len() < 2 {

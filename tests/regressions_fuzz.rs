@@ -553,6 +553,14 @@ replays! {
     /// Loop vertices are now inserted with the merge-distance check (`TrimCdt::insert`).
     tess_tiny_range_touching_loops_67b137,
     tess_tiny_range_touching_loops_89718d,
+    /// `CloseVertices`: the same kind of range with 20 loops that cross: the crossing points
+    /// the constrained triangulation inserts (`add_constraint_and_split`) landed within the merge
+    /// distance of loop vertices or of each other. A mesh with such a pair is now refused with
+    /// `VerticesTooClose` (the range is too narrow for f64); 1a8216 meshes clean.
+    tess_tiny_range_crossing_loops_1a8216,
+    tess_tiny_range_crossing_loops_9dd5a8,
+    tess_tiny_range_crossing_loops_e46d69,
+    tess_tiny_range_crossing_loops_e5b1da,
     /// `ZeroArea-uv`: seven copies of a loop crossing another at the same two points (a 0.5 x
     /// 0.5 range): each copy re-added the crossing constraint after the first had split it, and
     /// every such split left a vertex an ulp from the first (CloseVertices, then degenerate and

@@ -203,6 +203,13 @@ pub enum TessellateError {
         /// How far the surface moves for one ulp of that parameter (model units).
         resolution: f64,
     },
+    /// The active range is so narrow (a few hundred ulps) that f64 cannot keep the mesh's
+    /// vertices apart: two of them, such as the points where trim loops cross, lie within the
+    /// merge distance ([`merge_epsilon`]) of each other in both directions, near `at`.
+    VerticesTooClose {
+        /// The (u, v) of one of the two vertices.
+        at: [f64; 2],
+    },
     /// A bug: please file an issue.
     Internal {
         /// What went wrong.
@@ -222,6 +229,7 @@ impl TessellateError {
             TessellateError::TooManyTriangles { .. } => "TooManyTriangles",
             TessellateError::ToleranceNotReached { .. } => "ToleranceNotReached",
             TessellateError::ParameterResolution { .. } => "ParameterResolution",
+            TessellateError::VerticesTooClose { .. } => "VerticesTooClose",
             TessellateError::Internal { .. } => "Internal",
         }
     }
@@ -239,7 +247,7 @@ impl TessellateError {
             TessellateError::TooManyTriangles { .. } => Some("max_triangles"),
             TessellateError::ToleranceNotReached { .. }
             | TessellateError::ParameterResolution { .. } => Some("tolerance"),
-            TessellateError::Internal { .. } => None,
+            TessellateError::VerticesTooClose { .. } | TessellateError::Internal { .. } => None,
         }
     }
 
@@ -264,6 +272,10 @@ impl TessellateError {
             TessellateError::ParameterResolution { tolerance: t, parameter, resolution } => format!(
                 "{t:.3e} cannot be reached: one unit in the last place of {parameter} moves the surface by {resolution:.3e} (the active {parameter} range is too narrow for f64); raise {tolerance} above {:.3e} or widen the range",
                 4.0 * resolution
+            ),
+            TessellateError::VerticesTooClose { at } => format!(
+                "the active range is too narrow for f64: two mesh vertices near ({:e}, {:e}) are closer than the merge distance; widen the range",
+                at[0], at[1]
             ),
             TessellateError::Internal { detail } => {
                 format!("internal error (please file an issue): {detail}")

@@ -232,7 +232,13 @@ pub(crate) fn run_prescribed(
             r.vertex_normal(v);
         }
     }
-    Ok(extract_mesh(r, tol))
+    let out = extract_mesh(r, tol);
+    // Where loops cross on a range a few hundred ulps wide, the triangulation's crossing points
+    // can land within the merge distance of other vertices: refused, never a silent defect.
+    match out.0.close_vertex_pairs().first() {
+        Some(&(a, _)) => Err(TessellateError::VerticesTooClose { at: out.0.uvs[a as usize] }),
+        None => Ok(out),
+    }
 }
 
 /// The mesh of a refined triangulation: its kept triangles, each vertex once (clamped into the

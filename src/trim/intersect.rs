@@ -66,13 +66,13 @@ fn overlap(lo: DVec2, hi: DVec2, s: &Seg) -> bool {
 
 struct Tree<'a> {
     segs: &'a [Seg],
-    order: Vec<usize>,
+    order: Vec<u32>,
     nodes: Vec<Node>,
 }
 
 impl Tree<'_> {
     fn new(segs: &[Seg]) -> Tree<'_> {
-        let mut t = Tree { segs, order: (0..segs.len()).collect(), nodes: Vec::new() };
+        let mut t = Tree { segs, order: (0..segs.len() as u32).collect(), nodes: Vec::new() };
         if !segs.is_empty() {
             t.build(0, segs.len());
         }
@@ -82,10 +82,10 @@ impl Tree<'_> {
     /// Adds the node of `order[start..end]` and its subtree; returns its index.
     fn build(&mut self, start: usize, end: usize) -> usize {
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-        let first = self.segs[self.order[start]].lp;
+        let first = self.segs[self.order[start] as usize].lp;
         let mut lp = first;
         for &i in &self.order[start..end] {
-            let s = &self.segs[i];
+            let s = &self.segs[i as usize];
             (lo, hi) = (lo.min(s.lo), hi.max(s.hi));
             if s.lp != first {
                 lp = MIXED;
@@ -97,8 +97,9 @@ impl Tree<'_> {
             let axis = usize::from(hi.y - lo.y > hi.x - lo.x);
             let segs = self.segs;
             let mut part = self.order[start..end].to_vec();
-            crate::sort::by_key(&mut part, crate::sort::Dir::Ascending, |&i| {
-                (segs[i].lo + segs[i].hi)[axis]
+            crate::sort::indices_by(&mut part, &|i| {
+                let s = &segs[i as usize];
+                (s.lo + s.hi)[axis]
             });
             self.order[start..end].copy_from_slice(&part);
             let mid = start + (end - start) / 2;
@@ -129,7 +130,7 @@ pub(crate) fn meeting_pairs(loops: &[&[DVec2]]) -> Vec<(usize, usize)> {
                 continue;
             }
             for &i in &tree.order[node.start..node.end] {
-                let t = &segs[i];
+                let t = &segs[i as usize];
                 if t.lp != s.lp
                     && !seen.contains(&key(t.lp))
                     && overlap(t.lo, t.hi, s)

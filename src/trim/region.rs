@@ -130,13 +130,12 @@ impl Bands {
 
     /// Lists the horizontal segments of `points` in `flat` and `reach`.
     fn index_flat(&mut self, points: &[DVec2]) {
-        use crate::sort::{by_key, Dir};
         let mut flat: Vec<u32> =
             (0..points.len() as u32).filter(|&i| is_flat(points, i as usize)).collect();
         let key = |i: &u32| ends(points, *i as usize);
         // Stable sorts: by smallest x, then by y.
-        by_key(&mut flat, Dir::Ascending, |i| fmath::min(key(i).0.x, key(i).1.x));
-        by_key(&mut flat, Dir::Ascending, |i| key(i).0.y);
+        crate::sort::indices_by(&mut flat, &|i| fmath::min(key(&i).0.x, key(&i).1.x));
+        crate::sort::indices_by(&mut flat, &|i| key(&i).0.y);
         let mut reach: Vec<f64> = Vec::with_capacity(flat.len());
         for (j, i) in flat.iter().enumerate() {
             let (a, b) = key(i);

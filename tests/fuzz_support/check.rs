@@ -93,7 +93,8 @@ pub fn tessellation(json: &str, o: &GenOptions) -> Result<Outcome, String> {
 
 /// A tessellation error must be one the options explain: a bad option value, the budget, or a
 /// tolerance the tessellator names as out of reach (`ToleranceNotReached`, `ParameterResolution`:
-/// no mesh over its tolerance, the "or a named error").
+/// no mesh over its tolerance, the "or a named error"), or a range too narrow for f64 to
+/// keep the vertices apart (`VerticesTooClose`).
 fn named(e: &TessellateError, opts: &TessellateOptions) -> Result<(), String> {
     match e {
         TessellateError::Internal { .. } => Err(format!("internal error: {e}")),
@@ -103,6 +104,7 @@ fn named(e: &TessellateError, opts: &TessellateOptions) -> Result<(), String> {
         {
             Ok(())
         }
+        TessellateError::VerticesTooClose { .. } => Ok(()),
         TessellateError::TooManyTriangles { limit, .. } if *limit == opts.max_triangles => Ok(()),
         TessellateError::TooManyTriangles { .. } => {
             Err(format!("budget error with the wrong limit: {e}"))
