@@ -33,6 +33,49 @@ fn gen_options(o: &Value) -> GenOptions {
     }
 }
 
+/// The diagram options of a `diagram` fixture's `options`.
+fn diagram_options(o: &Value) -> DiagramOptions {
+    let layers = Layers::DEFAULT
+        .with_mesh(flag(o, "mesh"))
+        .with_control(flag(o, "control_points"))
+        .with_knots(flag(o, "knots"))
+        .with_text(flag(o, "text"));
+    DiagramOptions::DEFAULT
+        .with_size(
+            num(o, "width").unwrap_or(800.0) as u32,
+            num(o, "height").unwrap_or(800.0) as u32,
+        )
+        .with_margin(num(o, "margin").unwrap_or(12.0) as u32)
+        .with_font_size(num(o, "font_size").unwrap_or(14.0) as f32)
+        .with_aspect(if flag(o, "stretch") { Aspect::Stretch } else { Aspect::Preserve })
+        .with_tolerance(num(o, "tolerance"))
+        .with_layers(layers)
+}
+
+/// Replays a `diagram` fixture through its check, then returns the scene's notes (the
+/// validation errors of an invalid patch drawn with `draw_invalid`, the fill's notes).
+fn diagram_notes(name: &str) -> Vec<String> {
+    assert_replays(name);
+    let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect(&path)).expect(&path);
+    let json = serde_json::to_string(&f["patch"]).expect("patch");
+    let o = diagram_options(&f["options"]);
+    let scene = match nurbs_patch::Patch::from_json(&json) {
+        Ok(p) => nurbs_patch::diagram::build_scene(&p, &o),
+        Err(_) => {
+            let (raw, _) = nurbs_patch::json::raw_from_json_str(&json).expect("raw patch");
+            nurbs_patch::diagram::build_raw_scene(&raw, &o)
+        }
+    };
+    scene.expect("scene").notes
+}
+
+/// Whether some note starts with `prefix`.
+fn has_note(notes: &[String], prefix: &str) -> bool {
+    notes.iter().any(|n| n.starts_with(prefix))
+}
+
 /// Replays one fixture; `Err` is the broken invariant.
 fn replay(name: &str) -> Result<(), String> {
     let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -44,22 +87,7 @@ fn replay(name: &str) -> Result<(), String> {
     match f["target"].as_str() {
         Some("tessellate") => check::tessellation(&json, &gen_options(o)).map(drop),
         Some("diagram") => {
-            let layers = Layers::DEFAULT
-                .with_mesh(flag(o, "mesh"))
-                .with_control(flag(o, "control_points"))
-                .with_knots(flag(o, "knots"))
-                .with_text(flag(o, "text"));
-            let d = DiagramOptions::DEFAULT
-                .with_size(
-                    num(o, "width").unwrap_or(800.0) as u32,
-                    num(o, "height").unwrap_or(800.0) as u32,
-                )
-                .with_margin(num(o, "margin").unwrap_or(12.0) as u32)
-                .with_font_size(num(o, "font_size").unwrap_or(14.0) as f32)
-                .with_aspect(if flag(o, "stretch") { Aspect::Stretch } else { Aspect::Preserve })
-                .with_tolerance(num(o, "tolerance"))
-                .with_layers(layers);
-            check::diagram(&json, &d, flag(o, "draw_invalid")).map(drop)
+            check::diagram(&json, &diagram_options(o), flag(o, "draw_invalid")).map(drop)
         }
         Some("eval_grid") => {
             let list = |k: &str| -> Vec<f64> {
@@ -85,27 +113,45 @@ fn assert_replays(name: &str) {
 // (Fixed finds follow at the end.)
 
 /// A diagram whose fill tolerance is 1.8e-14 of the patch's size (4.47e-9 on a patch 2.4e5
-/// across, untrimmed): the kept-region fill tessellates with a budget of 10^6 triangles, but
-/// flattening the range's sides to that tolerance ran over 120 s before the budget was checked
-/// (unbounded work, issue #18 item 2). Must finish (a fill or its named note) in seconds.
+/// across, untrimmed, order 8): the kept-region fill tessellates with a budget of 10^6
+/// triangles, and flattening the range's sides to that tolerance ran over 120 s. The flattening
+/// spends the point budget per split (each attempt stops at 10^6 points and is refused before
+/// the loops are nested), so the four attempts of the mesh layer (the tolerance, then 4x
+/// coarser) take 8 s CPU in release for the check's two builds (17 s at load 8). A floor on the
+/// tolerance (1e-9 of the size) was tried and is slower: the mesh then gets to refinement.
 #[test]
-#[ignore = "open find, bounded work in tessellate (robust/reliab): run with --ignored"]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build: cargo test --release")]
 fn diagram_fill_tolerance_2e_14_of_size() {
     let t0 = std::time::Instant::now();
     assert_replays("diagram-fill-tolerance-2e-14-of-size");
-    assert!(t0.elapsed().as_secs_f64() < 30.0, "{:?}", t0.elapsed());
+    assert!(t0.elapsed().as_secs_f64() < 60.0, "{:?}", t0.elapsed());
 }
 
 /// Validation of a loop whose cubic has six equal control points (three spans collapsed to one
 /// point, 31 trim control points in all): the exact self-crossing test (`validate::loops`)
-/// kept a flat piece whole while halving its neighbour, so the flat piece's box held every half
-/// down to floating-point flatness: 0.78 s CPU in a release build, 180 s in this debug test
-/// (load 20). Flat pieces are halved too now: 0.01 s.
+/// halved the pieces beside a flat one to floating-point flatness, 0.78 s CPU in a release
+/// build, 180 s in this debug test (load 20). Since a flat piece is compared by its chord's
+/// line (the RIB finds of `tests/regressions_scene.rs`) it takes milliseconds.
 #[test]
 fn validate_collapsed_cubic_spans_slow() {
     let t0 = std::time::Instant::now();
     assert_replays("validate-collapsed-cubic-spans-slow");
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "{:?}", t0.elapsed());
+    assert!(t0.elapsed().as_secs_f64() < 1.0, "{:?}", t0.elapsed());
+}
+
+/// The campaign's last diagram find (timeout-cdc59af6, over 300 s in release): fill tolerance
+/// 7.2e-8 with the mesh layer, three coincident rectangles whose sides lie on the range's edges.
+/// The mesh layer's tessellations (the tolerance, then 4x coarser three times) flatten the loops
+/// to up to 10^6 points; the crossing sweep of `trim::intersect` was `O(n²)` on the many
+/// segments sharing a u (now a box tree), each point test on a horizontal side scanned all its
+/// segments (now listed apart, by binary search), and a spent budget was refused only after
+/// nesting the loops (now before). Release: 10 s CPU for the check's two builds (22 s at load 8).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "minutes in a debug build: cargo test --release")]
+fn diagram_mesh_tolerance_7e_8_crossing_sweep() {
+    let t0 = std::time::Instant::now();
+    assert_replays("diagram-mesh-tolerance-7e-8-crossing-sweep");
+    assert!(t0.elapsed().as_secs_f64() < 60.0, "{:?}", t0.elapsed());
 }
 
 /// A u range two ulps wide (order reduced by D5) with six loops: validation flattened the loops
@@ -196,8 +242,236 @@ fn tess_thin_loop_across_hole() {
     assert!(assert_meshes("tess-thin-loop-across-hole") > 0);
 }
 
-/// One test per find, each replaying its fixture (the test's name with dashes) through
-/// `check::tessellation`.
+// Finds of the nine-target campaign (2026-12-22, 30 minutes per target, main at ffc671a).
+
+/// Fill tolerance 4.4e-8 (1.6e-12 of the patch's size) with two loops of long constant-u
+/// edges: over 120 s alone. The region fill flattened to its 2^20-point budget, and two sweeps
+/// over the points are O(n²) when many share a u: merging points across loops (now columns by
+/// u, runs by v) and the crossing sweep of `trim::intersect` (still O(n²): 78 s in release for
+/// `TrimRegion::new` of this patch at this tolerance, open). The fill now flattens to at most one
+/// point per plot pixel (20,330 here), with a note.
+#[test]
+fn diagram_constant_u_edges_fine_tolerance() {
+    let notes = diagram_notes("diagram-constant-u-edges-fine-tolerance");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// An active u range 4 ulps wide at the automatic tolerance (142 x 103 pixels, mesh layer): the
+/// region fill's 3D criterion cannot be met, so it spent the whole 2^20-point budget (0.32 s,
+/// 118 MB in release). Now one point per plot pixel; the mesh is refused by name.
+#[test]
+fn diagram_u_range_4_ulps_region_fill() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-region-fill");
+    assert!(has_note(&notes, "kept-region fill unavailable: tolerance:"), "{notes:?}");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// The same kind of 4-ulp u range on an image 3 pixels wide: the fill flattens to the minimum
+/// of 4096 points.
+#[test]
+fn diagram_u_range_4_ulps_width_3() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-width-3");
+    assert!(
+        has_note(
+            &notes,
+            "kept-region fill coarser than its tolerance: loops flattened to 4096 points"
+        ),
+        "{notes:?}"
+    );
+}
+
+/// A 4-ulp u range without the mesh layer: the region fill alone spent the 2^20 points.
+#[test]
+fn diagram_u_range_4_ulps_no_mesh() {
+    let notes = diagram_notes("diagram-u-range-4-ulps-no-mesh");
+    assert!(has_note(&notes, "kept-region fill coarser than its tolerance"), "{notes:?}");
+}
+
+/// An invalid patch drawn with `draw_invalid` whose vertical trim line is traversed unevenly:
+/// the drawn curve's sampling compared the curve's midpoint with the chord's, which never meet
+/// on such a line, so it took the 200,000-point cap and stroking it took a second (release).
+/// The sampling now measures the distance to the chord; the errors are listed.
+#[test]
+fn diagram_uneven_straight_trim_line_62e13a() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-62e13a");
+    assert!(has_note(&notes, "vknot[0]: knot 1 is repeated 7 times"), "{notes:?}");
+}
+
+/// The same with a horizontal line, in a patch whose loops 2 and 5 cross themselves.
+#[test]
+fn diagram_uneven_straight_trim_line_48bb4b() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-48bb4b");
+    assert!(has_note(&notes, "trimcurves: loop 2 crosses itself"), "{notes:?}");
+}
+
+/// A mutation of `diagram_uneven_straight_trim_line_48bb4b`.
+#[test]
+fn diagram_uneven_straight_trim_line_d28b08() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-d28b08");
+    assert!(has_note(&notes, "trimcurves: loop 5 crosses itself"), "{notes:?}");
+}
+
+/// Another of that family (0.2 s to render in release before).
+#[test]
+fn diagram_uneven_straight_trim_line_13a9ee() {
+    let notes = diagram_notes("diagram-uneven-straight-trim-line-13a9ee");
+    assert!(has_note(&notes, "trimcurves: loop 2 crosses itself"), "{notes:?}");
+}
+
+/// The validation errors of a fixture's patch (empty when it is valid).
+fn validation_errors(name: &str) -> Vec<String> {
+    let path = format!("{}/tests/fixtures/regressions/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let f: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect(&path)).expect(&path);
+    match nurbs_patch::Patch::from_json(&f["patch"].to_string()) {
+        Ok(_) => Vec::new(),
+        Err(nurbs_patch::Error::Invalid(r)) => r.errors.iter().map(ToString::to_string).collect(),
+        Err(e) => vec![e.to_string()],
+    }
+}
+
+/// Replays a fixture (its target's check) and asserts which loops validation names as crossing
+/// themselves (none: the patch is valid).
+fn assert_self_crossing_loops(name: &str, loops: &[usize]) {
+    assert_replays(name);
+    let errors = validation_errors(name);
+    let want: Vec<String> =
+        loops.iter().map(|lp| format!("trimcurves: loop {lp} crosses itself near")).collect();
+    assert_eq!(errors.len(), want.len(), "{errors:?}");
+    for (e, w) in errors.iter().zip(&want) {
+        assert!(e.starts_with(w.as_str()), "{errors:?}");
+    }
+}
+
+/// `eval_grid` slow-unit-3f2a1f (0.75 s CPU alone in the fuzz build; 31 loops, loops 6, 21, 28 cross themselves): reading the
+/// patch spent its time in the self-crossing test, halving curved pieces beside a flat piece
+/// (a segment, or a piece flat to floating-point resolution), whose box they all overlapped,
+/// to flatness. A flat piece is now compared by the line of its chord (`validate::loops`). The
+/// campaign's other `eval_grid` finds (below) were the same.
+#[test]
+fn validate_arc_beside_flat_piece_3f2a1f() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-3f2a1f", &[6, 21, 28]);
+}
+
+/// `eval_grid` slow-unit-99fa34 (1.36 s CPU in the fuzz build; 46 loops, loops 5, 24, 35 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_99fa34() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-99fa34", &[5, 24, 35]);
+}
+
+/// `eval_grid` slow-unit-c0607c (1.14 s CPU in the fuzz build; 8 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c0607c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c0607c", &[]);
+}
+
+/// `eval_grid` slow-unit-e89c8e (1.98 s CPU in the fuzz build; 3 loops, loop 2 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_e89c8e() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-e89c8e", &[2]);
+}
+
+/// `eval_grid` timeout-373ef2 (2.06 s CPU in the fuzz build; 36 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_373ef2() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-373ef2", &[]);
+}
+
+/// `eval_grid` timeout-4053dd (1.1 s CPU in the fuzz build; 7 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_4053dd() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-4053dd", &[]);
+}
+
+/// `eval_grid` timeout-87a679 (2.73 s CPU in the fuzz build; 41 loops, loops 2, 8, 19, 22 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_87a679() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-87a679", &[2, 8, 19, 22]);
+}
+
+/// `eval_grid` timeout-cf7168 (1.68 s CPU in the fuzz build; 26 loops, loops 8, 19, 20, 23 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_cf7168() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-cf7168", &[8, 19, 20, 23]);
+}
+
+/// `eval_grid` timeout-d9209b (1.84 s CPU in the fuzz build; 3 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_d9209b() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-d9209b", &[]);
+}
+
+/// `eval_grid` slow-unit 35207c (3.33 s CPU in the fuzz build; 27 loops, loop 0 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_35207c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-35207c", &[0]);
+}
+
+/// `eval_grid` slow-unit 49eb7d (2.11 s CPU in the fuzz build; 20 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_49eb7d() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-49eb7d", &[]);
+}
+
+/// `eval_grid` slow-unit and timeout 9af677 (0.85 s CPU in the fuzz build; 37 loops, loops 10, 22, 23 cross themselves): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_9af677() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-9af677", &[10, 22, 23]);
+}
+
+/// `eval_grid` slow-unit c15990 (2.21 s CPU in the fuzz build; 4 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c15990() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c15990", &[]);
+}
+
+/// `eval_grid` slow-unit c1c045 (1.37 s CPU in the fuzz build; 3 loops, loop 0 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c1c045() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c1c045", &[0]);
+}
+
+/// `eval_grid` timeout 6e3ea5 (2.17 s CPU in the fuzz build; 25 loops, loop 8 crosses itself): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_6e3ea5() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-6e3ea5", &[8]);
+}
+
+/// `eval_grid` timeout bf874d (1.49 s CPU in the fuzz build; 20 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_bf874d() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-bf874d", &[]);
+}
+
+/// `eval_grid` timeout c0928c (0.51 s CPU in the fuzz build; 14 loops, valid): as
+/// `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_c0928c() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-c0928c", &[]);
+}
+
+/// `eval_grid` slow-unit 3956ad (2.50 s CPU in the fuzz build; 31 loops, loops 11, 22 cross
+/// themselves): as `validate_arc_beside_flat_piece_3f2a1f`.
+#[test]
+fn validate_arc_beside_flat_piece_3956ad() {
+    assert_self_crossing_loops("validate-arc-beside-flat-piece-3956ad", &[11, 22]);
+}
+
 macro_rules! replays {
     ($($(#[$doc:meta])* $name:ident,)*) => {
         $(
@@ -279,6 +553,14 @@ replays! {
     /// Loop vertices are now inserted with the merge-distance check (`TrimCdt::insert`).
     tess_tiny_range_touching_loops_67b137,
     tess_tiny_range_touching_loops_89718d,
+    /// `CloseVertices`: the same kind of range with 20 loops that cross: the crossing points
+    /// the constrained triangulation inserts (`add_constraint_and_split`) landed within the merge
+    /// distance of loop vertices or of each other. A mesh with such a pair is now refused with
+    /// `VerticesTooClose` (the range is too narrow for f64); 1a8216 meshes clean.
+    tess_tiny_range_crossing_loops_1a8216,
+    tess_tiny_range_crossing_loops_9dd5a8,
+    tess_tiny_range_crossing_loops_e46d69,
+    tess_tiny_range_crossing_loops_e5b1da,
     /// `ZeroArea-uv`: seven copies of a loop crossing another at the same two points (a 0.5 x
     /// 0.5 range): each copy re-added the crossing constraint after the first had split it, and
     /// every such split left a vertex an ulp from the first (CloseVertices, then degenerate and

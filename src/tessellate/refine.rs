@@ -161,10 +161,11 @@ pub(crate) fn run_prescribed(
     if let Some((parameter, resolution)) = bounds.too_coarse(surface, tol) {
         return Err(TessellateError::ParameterResolution { tolerance: tol, parameter, resolution });
     }
-    let region = TrimRegion::build_with(patch, &sampler, &crit, &mut budget, prescribed);
+    let raws = TrimRegion::flatten_loops(patch, &sampler, &crit, &mut budget, prescribed);
     if budget == 0 {
         return Err(too_many(opts.max_triangles.saturating_add(1)));
     }
+    let region = TrimRegion::from_flat(patch, &sampler, &crit, raws);
     let (ur, vr) = (surface.u_range(), surface.v_range());
     let (lo, hi) = (DVec2::new(ur.min, vr.min), DVec2::new(ur.max, vr.max));
     let mut input = CdtInput::new(lo, hi);
@@ -231,7 +232,13 @@ pub(crate) fn run_prescribed(
             r.vertex_normal(v);
         }
     }
-    Ok(extract_mesh(r, tol))
+    let out = extract_mesh(r, tol);
+    // Where loops cross on a range a few hundred ulps wide, the triangulation's crossing points
+    // can land within the merge distance of other vertices: refused, never a silent defect.
+    match out.0.close_vertex_pairs().first() {
+        Some(&(a, _)) => Err(TessellateError::VerticesTooClose { at: out.0.uvs[a as usize] }),
+        None => Ok(out),
+    }
 }
 
 /// The mesh of a refined triangulation: its kept triangles, each vertex once (clamped into the

@@ -140,14 +140,19 @@ impl TrimRegion {
     /// [`crate::surface::default_tolerance`].
     #[must_use]
     pub fn new(patch: &Patch, tolerance: f64) -> TrimRegion {
+        let mut budget = MAX_FLAT_POINTS;
+        Self::with_budget(patch, tolerance, &mut budget)
+    }
+
+    /// [`new`](Self::new) with a budget of polyline points (decremented; 0 when flattening
+    /// stopped refining before reaching the tolerance).
+    pub(crate) fn with_budget(patch: &Patch, tolerance: f64, budget: &mut usize) -> TrimRegion {
         let tol = if tolerance.is_finite() && tolerance > 0.0 {
             tolerance
         } else {
             crate::surface::default_tolerance(patch.surface())
         };
-        let c = criteria_for(patch.surface(), tol, None);
-        let mut budget = MAX_FLAT_POINTS;
-        Self::build(patch, &c, &mut budget)
+        Self::build(patch, &criteria_for(patch.surface(), tol, None), budget)
     }
 
     /// Flattens with explicit criteria and a point budget (decremented; flattening gets coarser
@@ -165,10 +170,21 @@ impl TrimRegion {
         budget: &mut usize,
         prescribed: Option<&Prescribed>,
     ) -> TrimRegion {
-        let surface = patch.surface();
-        let lines = snap::SnapLines::new(surface);
+        let raws = Self::flatten_loops(patch, sampler, c, budget, prescribed);
+        Self::from_flat(patch, sampler, c, raws)
+    }
+
+    /// The first half of [`build_with`](Self::build_with): each loop flattened and snapped, so a
+    /// caller that refuses a spent budget stops before the rest of the work.
+    pub(crate) fn flatten_loops(
+        patch: &Patch,
+        sampler: &Sampler<'_>,
+        c: &FlattenCriteria,
+        budget: &mut usize,
+        prescribed: Option<&Prescribed>,
+    ) -> Vec<snap::RawLoop> {
+        let lines = snap::SnapLines::new(patch.surface());
         let mut raws = Vec::with_capacity(patch.loops().len());
-        let mut loops = Vec::with_capacity(patch.loops().len());
         let mut flat_index = 0;
         for lp in patch.loops() {
             let mut pts: Vec<FlatPoint> = Vec::new();
@@ -208,6 +224,20 @@ impl TrimRegion {
             snap::snap_loop(&mut raw, &lines, &ranges);
             raws.push(raw);
         }
+        raws
+    }
+
+    /// The second half of [`build_with`](Self::build_with): the loops of
+    /// [`flatten_loops`](Self::flatten_loops) merged, indexed and nested.
+    pub(crate) fn from_flat(
+        patch: &Patch,
+        sampler: &Sampler<'_>,
+        c: &FlattenCriteria,
+        mut raws: Vec<snap::RawLoop>,
+    ) -> TrimRegion {
+        let surface = patch.surface();
+        let lines = snap::SnapLines::new(surface);
+        let mut loops = Vec::with_capacity(raws.len());
         snap::merge_across(&mut raws, &lines);
         for (index, (lp, mut raw)) in patch.loops().iter().zip(raws).enumerate() {
             snap::drop_repeats(&mut raw);
@@ -235,16 +265,16 @@ impl TrimRegion {
             });
         }
         let polys: Vec<&[DVec2]> = loops.iter().map(|l| l.points.as_slice()).collect();
-        let crossings = intersect::find_crossings(&polys);
+        let meets = intersect::meeting_pairs(&polys);
         let index = index::LoopIndex::new(&loops);
-        region::compute_depths(&mut loops, &crossings.pairs, &index);
+        region::compute_depths(&mut loops, &meets, &index);
         let outer_keep_inside = loops.iter().any(|l| l.depth == 0 && l.sense == Sense::KeepInside);
         TrimRegion {
             loops,
             urange: surface.u_range(),
             vrange: surface.v_range(),
             outer_keep_inside,
-            meets: crossings.pairs,
+            meets,
             tolerance: c.tol3d,
             index,
             empty: OnceLock::new(),
