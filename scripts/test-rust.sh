@@ -7,3 +7,6 @@ cd "$(dirname "$0")/.."
 cargo fmt --all --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --exclude nurbs-patch-editor
+# Replays of fuzz finds that take minutes unoptimised (ignored in debug builds there, see
+# tests/regressions_fuzz.rs): the same file again, optimised, so plain `make test` runs them.
+cargo test --release -p nurbs-patch --test regressions_fuzz
