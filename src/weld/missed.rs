@@ -35,19 +35,23 @@ fn boundary_neighbours(mesh: &Mesh) -> HashMap<u32, Vec<u32>> {
     out
 }
 
-/// The vertices strictly between `a` and `b` along the boundary, when a walk from `a` reaches
-/// `b` without passing a vertex of `stop` (the polyline's other vertices).
-fn walk(nb: &HashMap<u32, Vec<u32>>, a: u32, b: u32, stop: &[u32]) -> Option<Vec<u32>> {
-    let first = nb.get(&a)?;
+/// The runs of vertices strictly between `a` and `b` along the boundary, one per direction a
+/// walk from `a` reaches `b` in without passing a vertex of `stop` (the polyline's other
+/// vertices). Both directions can: where the polyline is just `a b`, the walk the wrong way
+/// round reaches `b` through the rest of the patch's boundary.
+fn walks(nb: &HashMap<u32, Vec<u32>>, a: u32, b: u32, stop: &[u32]) -> Vec<Vec<u32>> {
+    let Some(first) = nb.get(&a) else { return Vec::new() };
     if first.contains(&b) {
-        return Some(Vec::new());
+        return vec![Vec::new()];
     }
+    let mut out = Vec::new();
     for &start in first {
         let (mut prev, mut cur) = (a, start);
         let mut path = Vec::new();
         for _ in 0..MAX_WALK {
             if cur == b {
-                return Some(path);
+                out.push(path);
+                break;
             }
             if stop.contains(&cur) {
                 break;
@@ -58,7 +62,7 @@ fn walk(nb: &HashMap<u32, Vec<u32>>, a: u32, b: u32, stop: &[u32]) -> Option<Vec
             (prev, cur) = (cur, next);
         }
     }
-    None
+    out
 }
 
 impl Welds<'_> {
@@ -79,25 +83,47 @@ impl Welds<'_> {
                 if ia == ib {
                     continue;
                 }
-                let Some(path) = walk(&nb, ia, ib, &stop) else { continue };
                 let (ta, tb) = (line[k].t[j], line[k + 1].t[j]);
-                let pa = DVec3::from(mesh.positions[ia as usize]);
-                let total = path_length(mesh, ia, &path, ib);
-                let mut along = 0.0;
-                let mut last = pa;
-                for &v in &path {
-                    let x = DVec3::from(mesh.positions[v as usize]);
-                    along += last.distance(x);
-                    last = x;
-                    let guess = ta + (tb - ta) * (along / total).clamp(0.01, 0.99);
-                    if let Some(t) = b.project(x, ta, tb, guess, false) {
-                        out.push((e, j, t));
+                // The run along this boundary: every vertex of it on `S(C(t))` (the run the
+                // wrong way round passes the patch's other corners).
+                for path in walks(&nb, ia, ib, &stop) {
+                    if let Some(ts) = along(mesh, &b, (ia, ta), &path, (ib, tb)) {
+                        out.extend(ts.into_iter().map(|t| (e, j, t)));
+                        break;
                     }
                 }
             }
         }
         out
     }
+}
+
+/// The parameters on boundary `b` of the vertices of `path` (from vertex `a` at `ta` to `b` at
+/// `tb`), when each is within the tolerance of its point `S(C(t))` (its mesh tolerance:
+/// boundary vertices lie on it).
+fn along(
+    mesh: &Mesh,
+    b: &Boundary<'_>,
+    (ia, ta): (u32, f64),
+    path: &[u32],
+    (ib, tb): (u32, f64),
+) -> Option<Vec<f64>> {
+    let total = path_length(mesh, ia, path, ib);
+    let mut along = 0.0;
+    let mut last = DVec3::from(mesh.positions[ia as usize]);
+    let mut out = Vec::with_capacity(path.len());
+    for &v in path {
+        let x = DVec3::from(mesh.positions[v as usize]);
+        along += last.distance(x);
+        last = x;
+        let guess = ta + (tb - ta) * (along / total).clamp(0.01, 0.99);
+        let Some(t) = b.project(x, ta, tb, guess, false) else { continue };
+        if !(b.point(t).distance(x) <= mesh.tolerance) {
+            return None;
+        }
+        out.push(t);
+    }
+    Some(out)
 }
 
 /// The length of the path `a, path.., b` through the mesh's positions.
