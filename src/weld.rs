@@ -18,7 +18,13 @@
 //!   [`missed`](self) finds them in the mesh itself), the split is added to the edge for every
 //!   use and the other uses' patches are meshed again, in rounds, until no patch splits a welded
 //!   edge; after two rounds the welded boundaries are locked (refinement inserts interior points
-//!   instead), so the rounds end (3 at most on the corpus models).
+//!   instead), so the rounds end (3 at most on the corpus models). Meshing again mostly
+//!   *resumes* the patch's refinement (kept from its last round): the new points are inserted
+//!   into the boundary edges they lie on and refinement goes on from the faces that changed,
+//!   with the same measures, so the mesh is certified as a fresh one (see
+//!   `tessellate::refine::resume`). A patch is meshed afresh instead where a point cannot be
+//!   inserted that way or more points are new than 5% of its triangles (a mesh made for them
+//!   from the start has fewer triangles).
 //! - The merged mesh keeps each patch's own vertices (its normals `Su x Sv` and its uvs: a
 //!   crease has two normals, a seam two uvs), but a welded vertex's **position** is the edge's
 //!   shared one, bitwise the same in every use: the mean of the uses' exact points. So the mesh
@@ -143,6 +149,9 @@ pub struct WeldStats {
     pub rounds: usize,
     /// Patch tessellations run, over all rounds.
     pub tessellations: usize,
+    /// Of those, the ones that resumed the patch's earlier refinement with the points other
+    /// uses added to its welded edges (instead of meshing it again from scratch).
+    pub resumed: usize,
 }
 
 /// A scene's mesh and what welding found.

@@ -230,8 +230,12 @@ fn scene_summary(t: &SceneTessellation, elapsed: f64, what: &str) {
     }
     let welded = if t.stats.edges > 0 {
         format!(
-            ", {} of {} edges welded ({} rounds, {} patch meshings)",
-            t.stats.welded_edges, t.stats.edges, t.stats.rounds, t.stats.tessellations
+            ", {} of {} edges welded ({} rounds, {} patch meshings, {} of them resumed)",
+            t.stats.welded_edges,
+            t.stats.edges,
+            t.stats.rounds,
+            t.stats.tessellations,
+            t.stats.resumed
         )
     } else {
         String::new()

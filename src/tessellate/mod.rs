@@ -37,6 +37,7 @@ pub(crate) use crate::trim::prescribed;
 mod refine;
 mod region;
 mod seed;
+pub(crate) use refine::resume::{mesh_resumable, Resumable};
 
 pub use region::region_warnings;
 
@@ -320,26 +321,6 @@ pub fn tessellate(patch: &Patch, options: &TessellateOptions) -> Result<Mesh, Te
 fn checked_tolerance(patch: &Patch, options: &TessellateOptions) -> Result<f64, TessellateError> {
     options.check()?;
     Ok(options.tolerance.unwrap_or_else(|| default_tolerance(patch.surface())))
-}
-
-/// Tessellates with prescribed boundary points (see [`prescribed`]) to the tolerance `tol`
-/// (the options' own tolerance is not used), and reports the splits refinement made on the
-/// prescribed curves and sides.
-///
-/// # Errors
-/// As [`tessellate`].
-pub(crate) fn tessellate_prescribed(
-    patch: &Patch,
-    tol: f64,
-    options: &TessellateOptions,
-    prescribed: &prescribed::Prescribed,
-) -> Result<(Mesh, Vec<prescribed::BoundarySplit>), TessellateError> {
-    options.check()?;
-    if !(tol.is_finite() && tol > 0.0) {
-        return Err(TessellateError::BadTolerance { value: tol });
-    }
-    let (mesh, _, stats) = refine::run_prescribed(patch, tol, options, 1.0, Some(prescribed))?;
-    Ok((mesh, stats.boundary_splits))
 }
 
 /// The tessellator's own error measure of a triangle (the certified bound refinement drives

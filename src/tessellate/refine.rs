@@ -29,6 +29,7 @@
 
 use crate::fmath;
 use std::collections::{hash_map, HashMap};
+use std::sync::Arc;
 
 use glam::{DVec2, DVec3};
 use spade::handles::{FaceHandle, FixedVertexHandle, InnerTag};
@@ -47,6 +48,7 @@ use crate::trim::{criteria_for, flatten_segment, surface_point, TrimRegion};
 
 mod boundary;
 mod quality;
+pub(crate) mod resume;
 #[cfg(test)]
 mod tests;
 
@@ -143,6 +145,17 @@ pub(crate) fn run_prescribed(
     pre_pass: f64,
     prescribed: Option<&Prescribed>,
 ) -> Result<(Mesh, TrimRegion, RefineStats), TessellateError> {
+    refined(patch, tol, opts, pre_pass, prescribed).map(|r| extract_mesh(r, tol))
+}
+
+/// The finished refinement of [`run_prescribed`] (normals computed), before mesh extraction.
+fn refined<'a>(
+    patch: &'a Patch,
+    tol: f64,
+    opts: &TessellateOptions,
+    pre_pass: f64,
+    prescribed: Option<&Prescribed>,
+) -> Result<Refiner<'a>, TessellateError> {
     let surface = patch.surface();
     let target = tol * TessellateOptions::SAFETY;
     let max_edge = opts.max_edge.unwrap_or(f64::INFINITY);
@@ -223,37 +236,35 @@ pub(crate) fn run_prescribed(
     r.tol_uv = tol_uv;
     r.min_angle = min_angle;
     r.cos_min_angle = min_angle.cos();
-    r.prescribed = prescribed.filter(|p| !p.is_empty());
+    r.prescribed = prescribed.filter(|p| !p.is_empty()).map(|p| Arc::new(p.clone()));
     r.run()?;
-    r.stats.shape_budget_spent = r.min_angle > 0.0 && r.shape_budget == 0;
-    for k in 0..r.kept.len() {
-        for v in r.kept[k] {
-            r.vertex_normal(v);
-        }
-    }
-    Ok(extract_mesh(r, tol))
+    r.kept_normals();
+    Ok(r)
+}
+
+/// The mesh of a refined triangulation; and the region and what refinement did.
+fn extract_mesh(r: Refiner<'_>, tol: f64) -> (Mesh, TrimRegion, RefineStats) {
+    let mesh = mesh_of(&r, tol);
+    (mesh, r.region, r.stats)
 }
 
 /// The mesh of a refined triangulation: its kept triangles, each vertex once (clamped into the
-/// active range, with its exact point and normal); and the region and what refinement did.
-fn extract_mesh(r: Refiner<'_>, tol: f64) -> (Mesh, TrimRegion, RefineStats) {
+/// active range, with its exact point and normal).
+fn mesh_of(r: &Refiner<'_>, tol: f64) -> Mesh {
     let surface = r.patch.surface();
     let (ur, vr) = (surface.u_range(), surface.v_range());
-    let (t, kept, max_dev, region, stats) = (r.t, r.kept, r.max_dev, r.region, r.stats);
-    let (deviations, normals) = (r.deviations, r.normals);
-    let p3 = r.p3;
-    // Extract the mesh.
+    let (t, kept, normals, p3) = (&r.t, &r.kept, &r.normals, &r.p3);
     let mut remap = vec![u32::MAX; p3.len()];
     let mut mesh = Mesh {
         tolerance: tol,
-        max_deviation: max_dev,
+        max_deviation: r.max_dev,
         range: [[ur.min, vr.min], [ur.max, vr.max]],
         size: size_of(surface),
-        deviations,
+        deviations: r.deviations.clone(),
         ..Mesh::default()
     };
     let verts: Vec<DVec2> = t.cdt.vertices().map(|v| v.data().uv).collect();
-    for tri in &kept {
+    for tri in kept {
         for &v in tri {
             let v = v as usize;
             if remap[v] == u32::MAX {
@@ -268,7 +279,7 @@ fn extract_mesh(r: Refiner<'_>, tol: f64) -> (Mesh, TrimRegion, RefineStats) {
             mesh.indices.push(remap[v]);
         }
     }
-    (mesh, region, stats)
+    mesh
 }
 
 /// The diagonal of the surface's control-point box (1 when it is zero or not finite).
@@ -354,7 +365,7 @@ pub(super) fn edge_key(a: u32, b: u32) -> u64 {
 struct Refiner<'a> {
     patch: &'a Patch,
     /// The caller's prescribed boundaries, whose splits are logged.
-    prescribed: Option<&'a Prescribed>,
+    prescribed: Option<Arc<Prescribed>>,
     surface: &'a Surface,
     /// Surface points for the error samples.
     sampler: Sampler<'a>,
@@ -509,6 +520,24 @@ impl<'a> Refiner<'a> {
         self.full = true;
         bad = self.measure_all().0;
         self.rounds(bad, kept_count)?;
+        self.finish()
+    }
+
+    /// Computes the normals of the kept triangles' vertices (the mesh's normals).
+    fn kept_normals(&mut self) {
+        self.stats.shape_budget_spent = self.min_angle > 0.0 && self.shape_budget == 0;
+        for k in 0..self.kept.len() {
+            for v in self.kept[k] {
+                self.vertex_normal(v);
+            }
+        }
+    }
+
+    /// Collects the kept triangles and their deviations (less flat ones and specks); fails if
+    /// one is over the tolerance.
+    fn finish(&mut self) -> Result<(), TessellateError> {
+        self.kept.clear();
+        self.deviations.clear();
         // The kept triangles and their measured maximum (cached, full measures).
         let faces: Vec<_> = self
             .t

@@ -1,6 +1,7 @@
 //! Model vertices, each patch's prescribed boundaries, and the rounds of meshing.
 
 use std::collections::BTreeSet;
+use std::sync::Mutex;
 
 use glam::DVec3;
 
@@ -8,7 +9,8 @@ use super::{
     parallel, polyline, BoundarySplit, Element, Mesh, PatchUses, Prescribed, TessellateError,
     Welds, MAX_ROUNDS,
 };
-use crate::tessellate::tessellate_prescribed;
+use crate::model::Patch;
+use crate::tessellate::{mesh_resumable, Resumable, TessellateOptions};
 
 /// Rounds in which refinement may split welded boundaries; later rounds lock them (interior
 /// points only), so the rounds end.
@@ -34,7 +36,7 @@ impl UnionFind {
     }
 }
 
-impl Welds<'_> {
+impl<'a> Welds<'a> {
     /// Which welded edge and use each curve and side of each patch is.
     pub(super) fn index_uses(&mut self) {
         self.at = self
@@ -202,7 +204,8 @@ impl Welds<'_> {
     }
 
     /// Meshes every patch, then again the patches whose welded edges another use split, until
-    /// none is split (at most [`MAX_ROUNDS`]). The meshes in patch order, or the first patch
+    /// none is split (at most [`MAX_ROUNDS`]): a patch's refinement is resumed with the new
+    /// points where it can be, else meshed again. The meshes in patch order, or the first patch
     /// that failed.
     pub(super) fn mesh_rounds(
         &mut self,
@@ -212,20 +215,29 @@ impl Welds<'_> {
         let mut meshes: Vec<Option<Mesh>> = vec![None; n];
         let mut used = vec![0.0; n];
         let mut dirty: Vec<usize> = (0..n).collect();
+        let mut states: Vec<Option<Resumable<'a>>> = (0..n).map(|_| None).collect();
         for round in 1..=MAX_ROUNDS {
             self.stats.rounds = round;
             for &p in &dirty {
                 self.tol_p[p] = self.patch_tolerance(p);
             }
-            let jobs: Vec<(usize, Prescribed)> =
-                dirty.iter().map(|&p| (p, self.prescription(p, round > FREE_ROUNDS))).collect();
-            let results = parallel::map(&jobs, threads, |(p, pr)| {
-                tessellate_prescribed(self.patches[*p], self.tol_p[*p], &self.opts, pr)
-            });
+            let jobs: Vec<Job<'a>> = dirty
+                .iter()
+                .map(|&p| {
+                    let state = states[p].take();
+                    let pr = self.prescription(p, round > FREE_ROUNDS);
+                    Job { p, pr, tol: self.tol_p[p], state: Mutex::new(state) }
+                })
+                .collect();
+            let results =
+                parallel::map(&jobs, threads, |job| job.run(self.patches[job.p], &self.opts));
             self.stats.tessellations += jobs.len();
             let mut next = BTreeSet::new();
-            for ((p, _), r) in jobs.iter().zip(results) {
+            for (job, (r, state, resumed)) in jobs.iter().zip(results) {
+                let p = &job.p;
                 let (mesh, splits) = r.map_err(|e| (*p, e))?;
+                states[*p] = state;
+                self.stats.resumed += usize::from(resumed);
                 let missed = self.missed_splits(*p, &mesh);
                 meshes[*p] = Some(mesh);
                 used[*p] = self.tol_p[*p];
@@ -266,5 +278,36 @@ impl Welds<'_> {
              patch's last split is missing in another, the mesh stays open"
         );
         self.pending_unfinished = Some((patches.iter().copied().collect(), message));
+    }
+}
+
+/// One patch to mesh in a round: its prescription and tolerance, and its refinement so far.
+struct Job<'a> {
+    p: usize,
+    pr: Prescribed,
+    tol: f64,
+    state: Mutex<Option<Resumable<'a>>>,
+}
+
+/// What a job gives: the mesh and its boundary splits, the refinement to resume next, and
+/// whether this one was resumed.
+type JobResult<'a> =
+    (Result<(Mesh, Vec<BoundarySplit>), TessellateError>, Option<Resumable<'a>>, bool);
+
+impl<'a> Job<'a> {
+    /// Resumes the patch's refinement with the prescription, or (when there is none or it
+    /// cannot be resumed) meshes the patch afresh.
+    fn run(&self, patch: &'a Patch, opts: &TessellateOptions) -> JobResult<'a> {
+        let state = self.state.lock().ok().and_then(|mut s| s.take());
+        if let Some(mut st) = state {
+            let r = st.resume(&self.pr, self.tol);
+            if let Some(Ok(meshed)) = r {
+                return (Ok(meshed), Some(st), true);
+            }
+        }
+        match mesh_resumable(patch, self.tol, opts, &self.pr) {
+            Ok((meshed, st)) => (Ok(meshed), Some(st), false),
+            Err(e) => (Err(e), None, false),
+        }
     }
 }

@@ -216,7 +216,7 @@ impl Refiner<'_> {
 
     /// The split of a prescribed curve or side at `sp` ([`BoundarySplit`]), if it is one.
     fn prescribed_split(&mut self, sp: &SplitPoint, ua: DVec2, ub: DVec2) -> Option<BoundarySplit> {
-        let pr = self.prescribed?;
+        let pr = self.prescribed.clone()?;
         match sp.on_curve {
             Some((le, t)) => {
                 let curve =
@@ -233,7 +233,7 @@ impl Refiner<'_> {
     /// The split at `m` of the loop edge `a b` of a prescribed curve, at the curve parameter
     /// interpolated along the chord.
     fn chord_split(&mut self, a: DVec2, b: DVec2, m: DVec2) -> Option<BoundarySplit> {
-        let pr = self.prescribed?;
+        let pr = self.prescribed.clone()?;
         let le = self.loop_edges_mut().get(&uv_key(a, b)).copied()?;
         let end = if le.start == a { b } else { a };
         let s = le.start.distance(m) / le.start.distance(end);
@@ -245,7 +245,7 @@ impl Refiner<'_> {
     /// Logs the split of a prescribed curve or side by a point that landed exactly on it (vertex
     /// `h`, inserted as an interior point).
     pub(super) fn log_landed(&mut self, h: FixedVertexHandle) {
-        let Some(pr) = self.prescribed else { return };
+        let Some(pr) = self.prescribed.clone() else { return };
         let v = self.t.cdt.vertex(h);
         let mut ends = v.out_edges().filter(|e| e.is_constraint_edge()).map(|e| e.to().data().uv);
         let (Some(a), Some(b), None) = (ends.next(), ends.next(), ends.next()) else { return };
@@ -270,14 +270,38 @@ impl Refiner<'_> {
         if !e.is_constraint_edge() {
             return false;
         }
-        let ab = e.fix().as_undirected();
         let (ua, ub) = (self.uv(a), self.uv(b));
         let Some(sp) = self.split_point(ua, ub) else { return false };
         let prescribed = self.prescribed_split(&sp, ua, ub);
-        if prescribed.is_some() && self.prescribed.is_some_and(|p| p.locked) {
+        if prescribed.is_some() && self.prescribed.as_ref().is_some_and(|p| p.locked) {
             self.stats.split_refused += 1;
             return false; // a locked prescribed boundary keeps its points
         }
+        if !self.split_at(a, b, sp, seen, bad) {
+            return false;
+        }
+        self.stats.boundary_splits.extend(prescribed);
+        true
+    }
+
+    /// Splits the constraint edge `a b` (vertex indices) at `sp` (see
+    /// [`split_edge`](Self::split_edge)). Returns whether it was split.
+    pub(super) fn split_at(
+        &mut self,
+        a: u32,
+        b: u32,
+        sp: SplitPoint,
+        seen: &mut HashMap<[u32; 3], (), BuildFast>,
+        bad: &mut Vec<(f64, [u32; 3], Insert)>,
+    ) -> bool {
+        let (ha, hb) =
+            (FixedVertexHandle::from_index(a as usize), FixedVertexHandle::from_index(b as usize));
+        let Some(e) = self.t.cdt.get_edge_from_neighbors(ha, hb) else { return false };
+        if !e.is_constraint_edge() {
+            return false;
+        }
+        let ab = e.fix().as_undirected();
+        let (ua, ub) = (self.uv(a), self.uv(b));
         let pm = self.t.scaling.to_plane(sp.uv);
         let at = self.t.cdt.locate_with_hint(pm, ha);
         if self.t.close_vertex(sp.uv, &at).is_some() {
@@ -332,7 +356,6 @@ impl Refiner<'_> {
             }
         }
         self.stats.splits += 1;
-        self.stats.boundary_splits.extend(prescribed);
         self.fill_points();
         self.kept_face.resize(self.t.cdt.num_all_faces(), false);
         self.label_fan_and_measure(h, seen, bad);
