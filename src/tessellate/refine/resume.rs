@@ -29,6 +29,10 @@ use crate::trim::criteria_for;
 /// boundary points than triangles left 8% more triangles than meshing again).
 const MAX_SHARE: f64 = 0.05;
 
+/// So many new points are always taken (a small patch's mesh, e.g. a fillet's 20 triangles,
+/// resumed with 6 more points has as many triangles as one meshed again).
+const MIN_TAKEN: usize = 8;
+
 /// Bad faces found while inserting, and the faces measured this round.
 type Scratch = (HashMap<[u32; 3], (), BuildFast>, Vec<(f64, [u32; 3], Insert)>);
 
@@ -122,7 +126,7 @@ impl Refiner<'_> {
     fn insert_prescribed(&mut self, pr: &Prescribed, scratch: &mut Scratch) -> Option<usize> {
         let missing = self.missing_points(pr);
         // Many new points: a mesh made for them from the start has fewer triangles.
-        if missing.len() as f64 > MAX_SHARE * self.kept.len() as f64 {
+        if missing.len() > MIN_TAKEN && missing.len() as f64 > MAX_SHARE * self.kept.len() as f64 {
             return None;
         }
         for &(uv, curve) in &missing {
