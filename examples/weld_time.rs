@@ -9,19 +9,10 @@ use nurbs_patch::formats::{read_scene, Format};
 use nurbs_patch::weld::{tessellate_scene, SceneOptions};
 use nurbs_patch::TessellateOptions;
 
-const MODELS: [(&str, f64); 11] = [
-    ("sphere", 86.6025),
-    ("torus", 108.665),
-    ("cone_apex", 69.282),
-    ("vase_revolution", 70.9369),
-    ("revolution_partial", 63.8137),
-    ("loft_ruled", 93.8083),
-    ("long_fillet_bar", 200.499),
-    ("capsule_cylinder", 65.5744),
-    ("boss_fillet", 107.703),
-    ("drilled_plate", 144.568),
-    ("box_fillet_all", 78.1025),
-];
+mod corpus {
+    include!("../tests/fixtures/scenes/models.rs");
+}
+use corpus::MODELS;
 
 fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
     let mut t: Vec<f64> = (0..runs)

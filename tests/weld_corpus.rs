@@ -12,19 +12,10 @@ use nurbs_patch::weld::{tessellate_scene, SceneOptions, SceneTessellation};
 use nurbs_patch::{Patch, TessellateOptions};
 
 /// The models and their sizes (bounding-box diagonals, tests/fixtures/scenes/README.md).
-const MODELS: [(&str, f64); 11] = [
-    ("sphere", 86.6025),
-    ("torus", 108.665),
-    ("cone_apex", 69.282),
-    ("vase_revolution", 70.9369),
-    ("revolution_partial", 63.8137),
-    ("loft_ruled", 93.8083),
-    ("long_fillet_bar", 200.499),
-    ("capsule_cylinder", 65.5744),
-    ("boss_fillet", 107.703),
-    ("drilled_plate", 144.568),
-    ("box_fillet_all", 78.1025),
-];
+mod corpus {
+    include!("fixtures/scenes/models.rs");
+}
+use corpus::MODELS;
 
 fn load(model: &str) -> nurbs_patch::scene::Scene {
     let path = format!("{}/tests/fixtures/scenes/{model}.json", env!("CARGO_MANIFEST_DIR"));
