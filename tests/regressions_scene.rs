@@ -79,3 +79,29 @@ fn rib_heavy_weights_loop_crosses_itself() {
     let want = "patch_0: trimcurves (line 6): loop 0 crosses itself near";
     assert!(lines.iter().any(|l| l.starts_with(want)), "{lines:?}");
 }
+
+/// A valid RIB scene (`tLimcurve "sense" "inside"`, three loops, one a conic with a control
+/// point pulled out to a spike 9 units long) written as USD: the writer reversed every loop to
+/// say its sense, and the reader took the senses from the reversed loops' orientation before
+/// undoing the reversal. Validation finds the reversed spike crossing itself near its tip (the
+/// original does not), so the reader kept its provisional senses, 0, and read back another
+/// patch (scene_rib confirmation run, 26 crashes in 600 s). Now the reader undoes the reversal
+/// first and analyses the writer's own loops.
+#[test]
+fn rib_sharp_conic_written_as_usda_keeps_its_senses() {
+    for name in
+        ["rib-sharp-conic-written-as-usda.rib", "rib-crossing-keep-and-hole-written-as-usda.rib"]
+    {
+        let scene = replay(name, Format::Rib);
+        let usda = nurbs_patch::formats::write_scene(
+            &scene,
+            Format::Usda,
+            &nurbs_patch::formats::WriteOptions::DEFAULT,
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let back = read_scene(&usda.text, Format::Usda).unwrap();
+        for (p, q) in scene.patches.iter().zip(&back.patches) {
+            assert_eq!(q.raw.trim.sense, p.raw.trim.sense, "{name}: {}", p.name);
+        }
+    }
+}

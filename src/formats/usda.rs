@@ -239,18 +239,23 @@ fn patch(prim: &Prim) -> ScenePatch {
     p.raw = raw;
     p.read_errors.splice(0..0, errors);
     if trimmed {
-        let given = find(prim, "nurbs:trimCurve:senses").and_then(|q| numbers(q, 1).ok());
-        senses(&mut p, given);
+        // The writer's reversals are undone first, so that the loops validated and analysed
+        // are the original ones (the writer's); a reversed loop's written orientation is the
+        // opposite of what the analysis then finds.
+        let n = p.raw.trim.ncurves.as_ref().map_or(0, Vec::len);
+        let mut reversed = vec![false; n];
         if let Some(rev) =
             find(prim, "nurbs:trimCurve:reversedLoops").and_then(|q| numbers(q, 1).ok())
         {
-            let n = p.raw.trim.ncurves.as_ref().map_or(0, Vec::len);
             for lp in rev {
                 if lp >= 0.0 && lp.fract() == 0.0 && (lp as usize) < n {
+                    reversed[lp as usize] ^= true;
                     reverse_loop(&mut p.raw, lp as usize);
                 }
             }
         }
+        let given = find(prim, "nurbs:trimCurve:senses").and_then(|q| numbers(q, 1).ok());
+        senses(&mut p, given, &reversed);
     }
     let given = find(prim, "nurbs:rangeGiven").and_then(|q| numbers(q, 1).ok());
     super::geometry::leave_out_default_ranges(&mut p, given.as_deref());
@@ -370,10 +375,11 @@ fn trims(prim: &Prim, r: &mut Reading<'_>) -> bool {
     true
 }
 
-/// Each loop's sense: `nurbs:trimCurve:senses`, else its orientation (counter-clockwise keeps
-/// the inside; a loop that encloses no area goes by its nesting depth); a warning where the
-/// orientation and the nesting disagree.
-fn senses(p: &mut ScenePatch, given: Option<Vec<f64>>) {
+/// Each loop's sense: `nurbs:trimCurve:senses`, else its orientation as written (counter-clockwise
+/// keeps the inside; a loop that encloses no area goes by its nesting depth); a warning where the
+/// orientation and the nesting disagree. The loops in `p` are the unreversed ones: a loop of
+/// `reversed` was written the other way round.
+fn senses(p: &mut ScenePatch, given: Option<Vec<f64>>, reversed: &[bool]) {
     let nloops = p.raw.trim.ncurves.as_ref().map_or(0, Vec::len);
     if let Some(s) = given.filter(|s| s.len() == nloops) {
         p.raw.trim.sense = Some(s);
@@ -381,7 +387,9 @@ fn senses(p: &mut ScenePatch, given: Option<Vec<f64>>) {
     }
     let Some(patch) = super::geometry::validated(p) else { return };
     let info = analyse(&patch);
-    let hole = |l: usize| info.ccw[l].map_or(info.depth[l] % 2 == 1, |ccw| !ccw);
+    let written_ccw =
+        |l: usize| info.ccw[l].map(|ccw| ccw != reversed.get(l).copied().unwrap_or(false));
+    let hole = |l: usize| written_ccw(l).map_or(info.depth[l] % 2 == 1, |ccw| !ccw);
     p.raw.trim.sense = Some((0..nloops).map(|l| f64::from(u8::from(hole(l)))).collect());
     let against: Vec<String> = (0..nloops)
         .filter(|&l| info.ccw[l].is_some() && hole(l) != (info.depth[l] % 2 == 1))
