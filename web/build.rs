@@ -1,5 +1,6 @@
 //! Bundles every `examples/patches/*.json` into the editor's examples menu, and every scene of
-//! `examples/scenes/` (JSON, nsi, RIB, OBJ, USD `.usda`) into its scenes.
+//! `examples/scenes/` (JSON, nsi, RIB, OBJ, USD `.usda`; not gallery.nsi, the same scene as
+//! gallery.json) into its scenes.
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -21,6 +22,9 @@ fn main() {
             .map(|rd| {
                 rd.filter_map(|e| e.ok().map(|e| e.path()))
                     .filter(|p| p.extension().is_some_and(|x| exts.iter().any(|e| x == *e)))
+                    // The module's 1.5 MB budget: the ɴsɪ gallery is the same scene as
+                    // gallery.json (bundled), and File > Open reads any .nsi file.
+                    .filter(|p| !p.ends_with("gallery.nsi"))
                     .collect()
             })
             .unwrap_or_default();
